@@ -1,0 +1,136 @@
+// Typed configuration: every key of the JSON file as a struct member with its default.
+// Components receive these structs, never raw JSON; config_loader.hpp fills them strictly.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace vergence {
+
+// The four joints in the order the contract lists them.
+enum class Joint { Pan = 0, Tilt = 1, Left = 2, Right = 3 };
+inline constexpr std::array<Joint, 4> kAllJoints{Joint::Pan, Joint::Tilt, Joint::Left, Joint::Right};
+const char* jointName(Joint joint);
+std::optional<Joint> jointFromName(const std::string& name);
+
+struct HttpConfig {
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  int max_stream_clients = 64;  // beyond this a stream request answers 503
+  std::string web_root;         // empty: the installed or source web/ folder
+};
+
+// Pinhole calibration of one camera; replaces the FoV model when present.
+struct CameraCalibration {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  std::vector<double> distortion;  // OpenCV order k1 k2 p1 p2 [k3 ...]
+};
+
+struct CamerasConfig {
+  std::string left = "sim";
+  std::string right = "sim";
+  int width = 640;
+  int height = 480;
+  double fps = 30.0;
+  double hfov_deg = 75.0;
+  std::optional<CameraCalibration> left_calibration;
+  std::optional<CameraCalibration> right_calibration;
+};
+
+struct JointConfig {
+  int channel = 0;
+  int neutral_qus = 5984;
+  int min_qus = 3968;
+  int max_qus = 8000;
+  double qus_per_degree = 44.8;
+  int direction = 1;            // +1 or -1: sign between position and the contract's angle
+  double speed_deg_s = 0;       // Maestro speed limit, 0 = unlimited
+  double accel_deg_s2 = 0;      // Maestro acceleration limit, 0 = unlimited
+  double deadband_qus = 16;     // the horn ignores smaller changes (HXT900: about 4 us)
+  double servo_speed_deg_s = 500;  // the horn's own slew rate (HXT900: 0.12 s / 60 deg)
+};
+
+enum class MaestroModel { Micro6, Mini12, Mini18, Mini24 };
+enum class MaestroProtocol { Compact, Pololu };
+enum class OnExit { Off, Neutral, Hold };
+
+struct ServosConfig {
+  std::string device = "sim";
+  MaestroModel model = MaestroModel::Micro6;
+  MaestroProtocol protocol = MaestroProtocol::Compact;
+  int device_number = 12;       // Pololu protocol device number
+  OnExit on_exit = OnExit::Off;
+  int read_timeout_ms = 200;    // a silent device is an error after this long
+  std::array<JointConfig, 4> joints{};  // indexed by Joint
+  const JointConfig& joint(Joint j) const { return joints[static_cast<int>(j)]; }
+  JointConfig& joint(Joint j) { return joints[static_cast<int>(j)]; }
+};
+
+struct RigConfig {
+  double baseline_mm = 100.0;
+};
+
+enum class GeometricTrigger { Continuous, OnCommand };
+
+struct ControlConfig {
+  std::string mode = "geometric";  // gradual | geometric | manual (and later modes)
+  GeometricTrigger geometric_trigger = GeometricTrigger::Continuous;
+  double gradual_gain_qus_per_px = 1.0;  // the seed's equation 3.2: 1 qus per pixel
+  double converge_tolerance_px = 2.0;    // both eyes within this of the centre = on target
+  double settle_margin_s = 0.04;         // added to the motion model's arrival time
+  double initial_depth_mm = 0;           // 0: none; the camera model needs no prior depth
+  bool geometric_tilt = true;            // tilt by the camera model, not pixel steps
+  int lost_after_frames = 10;            // frames without a face before the target is lost
+  int depth_history = 300;               // samples kept for the plot
+};
+
+struct DetectorConfig {
+  std::string cascade = "haarcascade_frontalface_alt.xml";  // file name in the cascade dir, or a path
+  double scale_factor = 1.1;
+  int min_neighbors = 2;
+  int min_size_px = 20;
+  bool canny_pruning = true;
+  bool tracking = true;  // search a window around the predicted face first
+};
+
+enum class SimMotion { Fixed, Line, Circle, FigureEight, RandomWalk };
+
+struct SimTargetConfig {
+  SimMotion motion = SimMotion::RandomWalk;
+  std::array<double, 3> position_mm{0, 0, 600};  // start / centre of the path
+  double speed_mm_s = 100;
+  double width_mm = 300;   // path extent (line length, circle diameter, figure-eight width)
+  double height_mm = 150;  // figure-eight height
+};
+
+struct SimConfig {
+  std::string profile = "ideal";  // ideal | seed-like
+  unsigned seed = 1;
+  bool realtime = true;           // false: stepped, a simulated clock as fast as possible
+  int latency_frames = 0;
+  std::optional<double> noise_sigma;  // overrides the profile's pixel noise
+  std::optional<double> blur_sigma;   // overrides the profile's blur
+  std::string face_image;         // empty: tests/data/astronaut-head.png next to the sources
+  double face_width_mm = 150;     // the detector's box on the billboard
+  SimTargetConfig target;
+};
+
+struct Config {
+  HttpConfig http;
+  CamerasConfig cameras;
+  ServosConfig servos;
+  RigConfig rig;
+  ControlConfig control;
+  DetectorConfig detector;
+  SimConfig sim;
+
+  bool simulatedServos() const { return servos.device == "sim"; }
+  bool simulatedCameras() const { return cameras.left == "sim" || cameras.right == "sim"; }
+};
+
+// The seed's four joints: HXT900 limits and its mounting signs (left eye reversed).
+ServosConfig defaultServos();
+
+}  // namespace vergence

@@ -1,0 +1,33 @@
+// Depth and fixation point, two ways: the seed's Algorithm 4 from the vergence angles, and the
+// closest approach of the two eye rays through the detected face pixels.
+#pragma once
+
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "vergence/geometry/head_kinematics.hpp"
+
+namespace vergence::geometry {
+
+// Algorithm 4 as the seed wrote it: with thetaL' = 90 - left and thetaR' = 90 - right,
+// depth = b * tan(L') tan(R') / (tan(L') + tan(R')), i.e. b / (tan(left) + tan(right)).
+// Signed angles (the seed's were unsigned); nullopt when the eyes are parallel or diverge.
+std::optional<double> seedDepthFromVergence(double baseline_mm, double left_deg, double right_deg);
+
+struct Triangulation {
+  cv::Vec3d point_mm;    // midpoint of the closest approach, base frame
+  double depth_mm;       // contract's depth: z in the head frame
+  double ray_gap_mm;     // distance between the rays at closest approach
+};
+
+// Closest approach of two rays in the base frame; nullopt when (nearly) parallel or when the
+// meeting point lies behind either eye.
+std::optional<Triangulation> triangulateRays(const HeadKinematics& head, const HeadAngles& angles,
+                                             const cv::Vec3d& left_ray_camera,
+                                             const cv::Vec3d& right_ray_camera);
+
+// The fixation point of the optical axes themselves (the rays through both image centres).
+std::optional<Triangulation> fixationPoint(const HeadKinematics& head, const HeadAngles& angles);
+
+}  // namespace vergence::geometry

@@ -1,0 +1,60 @@
+// The control loop's state as readers see it: a copy taken under a short lock, never a view.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+#include <opencv2/core.hpp>
+
+#include "vergence/loop/frame_sink.hpp"
+#include "vergence/rig/servo_controller.hpp"
+#include "vergence/rig/stereo_camera.hpp"
+
+namespace vergence::loop {
+
+struct JointStatus {
+  int position_qus = 0;     // commanded target
+  double angle_deg = 0;
+  bool at_limit = false;    // the controller asked for more than the limits allow
+  bool below_deadband = false;  // the last correction was smaller than the deadband
+};
+
+struct DepthSample {
+  double time_s = 0;
+  double depth_mm = 0;         // general triangulation incl. residual disparity
+  double sigma_mm = 0;
+  std::optional<double> seed_depth_mm;  // Algorithm 4 from the servo angles
+};
+
+struct LoopStatus {
+  std::string mode;
+  bool converged = false;
+  std::uint64_t frame = 0;
+  double loop_hz = 0;
+  std::optional<double> depth_mm;
+  std::optional<double> depth_sigma_mm;
+  std::optional<double> seed_depth_mm;
+  std::optional<cv::Vec3d> fixation_mm;
+  std::array<JointStatus, 4> servos{};
+  std::array<std::optional<FaceBox>, 2> faces;
+  std::string target = "searching";  // searching | tracking | lost
+  bool settling = false;             // frames are being skipped until the servos arrive
+  double latency_ms = 0;             // capture to command, last cycle
+  double detect_ms = 0;              // both eyes, last cycle
+  std::uint64_t frames_skipped_settling = 0;
+  std::uint64_t frames_dropped = 0;
+  std::uint64_t fixations = 0;       // geometric commands issued
+  rig::StereoCameraStatus cameras;
+  rig::ServoControllerStatus servo_controller;
+};
+
+// The contract's /api/status document (and extensions).
+nlohmann::json toJson(const LoopStatus& status);
+nlohmann::json toJson(const DepthSample& sample);
+
+}  // namespace vergence::loop

@@ -1,0 +1,36 @@
+# Three tiers of GoogleTest executables (unit: pure; component: simulated hardware and ptys;
+# api: a server on an ephemeral loopback port), plus the browser test driven by node.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(VERGENCE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+foreach(tier unit component api)
+  file(GLOB tier_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
+  if(tier_sources)
+    add_executable(${tier}_tests ${tier_sources})
+    target_link_libraries(${tier}_tests PRIVATE vergence_core GTest::gtest_main GTest::gmock)
+    target_include_directories(${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${tier}_tests PRIVATE
+      VERGENCE_TEST_DATA_DIR="${VERGENCE_TEST_DATA_DIR}"
+      VERGENCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      VERGENCE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    gtest_discover_tests(${tier}_tests
+      PROPERTIES LABELS ${tier}
+      DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
+# Stream readers and the browser, against the real server binary.
+file(GLOB script_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/api/*_test.sh)
+foreach(script ${script_tests})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME ${name} COMMAND bash ${script} $<TARGET_FILE:vergence-server> ${CMAKE_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS api TIMEOUT 300)
+endforeach()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/browser/dashboard.test.mjs)
+  add_test(NAME browser_dashboard
+    COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/browser/dashboard.test.mjs
+            $<TARGET_FILE:vergence-server> ${CMAKE_BINARY_DIR})
+  set_tests_properties(browser_dashboard PROPERTIES LABELS browser TIMEOUT 300)
+endif()
