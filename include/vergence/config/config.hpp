@@ -68,6 +68,10 @@ struct ServosConfig {
   JointConfig& joint(Joint j) { return joints[static_cast<int>(j)]; }
 };
 
+// The seed's four joints on channels 0..3: HXT900 limits and its mounting signs (the left
+// eye reversed: a face right of centre lowers both eye servos' positions).
+ServosConfig defaultServos();
+
 struct RigConfig {
   double baseline_mm = 100.0;
 };
@@ -120,7 +124,7 @@ struct SimConfig {
 struct Config {
   HttpConfig http;
   CamerasConfig cameras;
-  ServosConfig servos;
+  ServosConfig servos = defaultServos();
   RigConfig rig;
   ControlConfig control;
   DetectorConfig detector;
@@ -129,8 +133,5 @@ struct Config {
   bool simulatedServos() const { return servos.device == "sim"; }
   bool simulatedCameras() const { return cameras.left == "sim" || cameras.right == "sim"; }
 };
-
-// The seed's four joints: HXT900 limits and its mounting signs (left eye reversed).
-ServosConfig defaultServos();
 
 }  // namespace vergence

@@ -1,5 +1,10 @@
 // Pinhole camera: intrinsics from the horizontal FoV (contract) or from a calibration,
 // pixel <-> ray direction in the camera frame (x right, y down, z forward).
+//
+// Image coordinates are continuous with pixel i spanning [i, i+1): the principal point of an
+// uncalibrated 640x480 camera is (320, 240), and a detector box {x, y, w, h} has its centre at
+// (x + w/2, y + h/2) in the same convention. OpenCV's warp functions put pixel centres at
+// integers, so a renderer maps a model coordinate u to OpenCV's u - 0.5.
 #pragma once
 
 #include <optional>

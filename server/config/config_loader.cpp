@@ -1,0 +1,303 @@
+// Loads the JSON configuration into typed structs, strictly (see config_loader.hpp).
+#include "vergence/config/config_loader.hpp"
+
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "json_reader.hpp"
+
+namespace vergence {
+
+using config_detail::JsonReader;
+using nlohmann::json;
+
+namespace {
+
+constexpr double kHuge = std::numeric_limits<double>::max();
+
+const std::vector<std::string> kModels{"micro_maestro_6", "mini_maestro_12", "mini_maestro_18",
+                                       "mini_maestro_24"};
+const std::vector<std::string> kProtocols{"compact", "pololu"};
+const std::vector<std::string> kOnExit{"off", "neutral", "hold"};
+const std::vector<std::string> kTriggers{"continuous", "on_command"};
+const std::vector<std::string> kMotions{"fixed", "line", "circle", "figure_eight", "random_walk"};
+const std::vector<std::string> kProfiles{"ideal", "seed-like"};
+const std::vector<std::string> kModes{"gradual", "geometric", "manual"};
+
+void readHttp(JsonReader r, HttpConfig& http) {
+  r.string("bind", http.bind);
+  r.integer("port", http.port, 0, 65535);
+  r.integer("max_stream_clients", http.max_stream_clients, 1, 1024);
+  r.string("web_root", http.web_root, true);
+  r.finish();
+}
+
+CameraCalibration readCalibration(JsonReader r) {
+  CameraCalibration c;
+  for (const char* key : {"fx", "fy", "cx", "cy"}) {
+    if (!r.has(key)) r.fail(key, "is required in a calibration");
+  }
+  r.number("fx", c.fx, 1e-6, kHuge);
+  r.number("fy", c.fy, 1e-6, kHuge);
+  r.number("cx", c.cx, -kHuge, kHuge);
+  r.number("cy", c.cy, -kHuge, kHuge);
+  if (const json* d = r.array("distortion")) {
+    if (d->size() != 4 && d->size() != 5 && d->size() != 8) {
+      r.fail("distortion", "needs 4, 5 or 8 coefficients, got " + std::to_string(d->size()));
+    }
+    for (size_t i = 0; i < d->size(); ++i) {
+      if (!(*d)[i].is_number()) r.fail("distortion", "element " + std::to_string(i) + " is not a number");
+      c.distortion.push_back((*d)[i].get<double>());
+    }
+  }
+  r.finish();
+  return c;
+}
+
+void readCameras(JsonReader r, CamerasConfig& cameras) {
+  r.string("left", cameras.left);
+  r.string("right", cameras.right);
+  r.integer("width", cameras.width, 16, 8192);
+  r.integer("height", cameras.height, 16, 8192);
+  r.number("fps", cameras.fps, 0.1, 240);
+  r.number("hfov_deg", cameras.hfov_deg, 1, 179);
+  if (const json* c = r.object("calibration")) {
+    JsonReader cr(*c, r.pathOf("calibration"));
+    if (const json* l = cr.object("left")) cameras.left_calibration = readCalibration(JsonReader(*l, cr.pathOf("left")));
+    if (const json* rr = cr.object("right")) cameras.right_calibration = readCalibration(JsonReader(*rr, cr.pathOf("right")));
+    cr.finish();
+  }
+  r.finish();
+}
+
+void readJoint(JsonReader r, JointConfig& j) {
+  r.integer("channel", j.channel, 0, 23);
+  r.integer("neutral_qus", j.neutral_qus, 1, 16383);
+  r.integer("min_qus", j.min_qus, 1, 16383);
+  r.integer("max_qus", j.max_qus, 1, 16383);
+  r.number("qus_per_degree", j.qus_per_degree, 1e-3, 1000);
+  if (r.has("direction")) {
+    r.integer("direction", j.direction, -1, 1);
+    if (j.direction == 0) r.fail("direction", "0 is neither 1 nor -1");
+  }
+  r.number("speed_deg_s", j.speed_deg_s, 0, 100000);
+  r.number("accel_deg_s2", j.accel_deg_s2, 0, 1e7);
+  r.number("deadband_qus", j.deadband_qus, 0, 1000);
+  r.number("servo_speed_deg_s", j.servo_speed_deg_s, 1, 100000);
+  if (j.min_qus > j.max_qus) {
+    r.fail(r.has("min_qus") ? "min_qus" : "max_qus",
+           std::to_string(r.has("min_qus") ? j.min_qus : j.max_qus) +
+               (r.has("min_qus") ? " is above max_qus " + std::to_string(j.max_qus)
+                                 : " is below min_qus " + std::to_string(j.min_qus)));
+  }
+  if (j.neutral_qus < j.min_qus || j.neutral_qus > j.max_qus) {
+    r.fail("neutral_qus", std::to_string(j.neutral_qus) + " is outside min_qus..max_qus " +
+                              std::to_string(j.min_qus) + ".." + std::to_string(j.max_qus));
+  }
+  r.finish();
+}
+
+void readServos(JsonReader r, ServosConfig& servos) {
+  r.string("device", servos.device);
+  if (int i = r.choice("model", kModels); i >= 0) servos.model = static_cast<MaestroModel>(i);
+  if (int i = r.choice("protocol", kProtocols); i >= 0) servos.protocol = static_cast<MaestroProtocol>(i);
+  r.integer("device_number", servos.device_number, 0, 127);
+  if (int i = r.choice("on_exit", kOnExit); i >= 0) servos.on_exit = static_cast<OnExit>(i);
+  r.integer("read_timeout_ms", servos.read_timeout_ms, 1, 60000);
+  if (const json* joints = r.object("joints")) {
+    JsonReader jr(*joints, r.pathOf("joints"));
+    for (Joint joint : kAllJoints) {
+      if (const json* j = jr.object(jointName(joint))) {
+        readJoint(JsonReader(*j, jr.pathOf(jointName(joint))), servos.joint(joint));
+      }
+    }
+    jr.finish();
+    const int channels = servos.model == MaestroModel::Micro6 ? 6 : servos.model == MaestroModel::Mini12 ? 12
+                         : servos.model == MaestroModel::Mini18 ? 18 : 24;
+    for (Joint a : kAllJoints) {
+      const std::string path = jr.pathOf(jointName(a)) + ".channel";
+      if (servos.joint(a).channel >= channels) {
+        throw ConfigError(path + ": " + std::to_string(servos.joint(a).channel) +
+                          " is not a channel of a Maestro with " + std::to_string(channels));
+      }
+      for (Joint b : kAllJoints) {
+        if (static_cast<int>(b) < static_cast<int>(a) && servos.joint(a).channel == servos.joint(b).channel) {
+          throw ConfigError(path + ": " + std::to_string(servos.joint(a).channel) +
+                            " is already the channel of " + jointName(b));
+        }
+      }
+    }
+  }
+  r.finish();
+}
+
+void readControl(JsonReader r, ControlConfig& c) {
+  r.string("mode", c.mode);
+  bool known = false;
+  for (const auto& m : kModes) known = known || m == c.mode;
+  if (!known) r.fail("mode", "\"" + c.mode + "\" is not one of gradual, geometric, manual");
+  if (int i = r.choice("geometric_trigger", kTriggers); i >= 0) c.geometric_trigger = static_cast<GeometricTrigger>(i);
+  r.number("gradual_gain_qus_per_px", c.gradual_gain_qus_per_px, 0.001, 100);
+  r.number("converge_tolerance_px", c.converge_tolerance_px, 0.05, 100);
+  r.number("settle_margin_s", c.settle_margin_s, 0, 5);
+  r.number("initial_depth_mm", c.initial_depth_mm, 0, 100000);
+  r.boolean("geometric_tilt", c.geometric_tilt);
+  r.integer("lost_after_frames", c.lost_after_frames, 1, 10000);
+  r.integer("depth_history", c.depth_history, 1, 100000);
+  r.finish();
+}
+
+void readDetector(JsonReader r, DetectorConfig& d) {
+  r.string("cascade", d.cascade);
+  r.number("scale_factor", d.scale_factor, 1.001, 4);
+  r.integer("min_neighbors", d.min_neighbors, 0, 100);
+  r.integer("min_size_px", d.min_size_px, 1, 4096);
+  r.boolean("canny_pruning", d.canny_pruning);
+  r.boolean("tracking", d.tracking);
+  r.finish();
+}
+
+void readSim(JsonReader r, SimConfig& s) {
+  if (r.choice("profile", kProfiles) >= 0) r.string("profile", s.profile);
+  r.unsignedInteger("seed", s.seed);
+  r.boolean("realtime", s.realtime);
+  r.integer("latency_frames", s.latency_frames, 0, 100);
+  if (r.has("noise_sigma")) { double v = 0; r.number("noise_sigma", v, 0, 100); s.noise_sigma = v; }
+  if (r.has("blur_sigma")) { double v = 0; r.number("blur_sigma", v, 0, 50); s.blur_sigma = v; }
+  r.string("face_image", s.face_image, true);
+  r.number("face_width_mm", s.face_width_mm, 10, 2000);
+  if (const json* t = r.object("target")) {
+    JsonReader tr(*t, r.pathOf("target"));
+    if (int i = tr.choice("motion", kMotions); i >= 0) s.target.motion = static_cast<SimMotion>(i);
+    if (const json* p = tr.array("position_mm")) {
+      if (p->size() != 3) tr.fail("position_mm", "needs [x, y, z], got " + p->dump());
+      for (int i = 0; i < 3; ++i) {
+        if (!(*p)[i].is_number() || !std::isfinite((*p)[i].get<double>())) tr.fail("position_mm", (*p)[i].dump() + " is not a number");
+        s.target.position_mm[i] = (*p)[i].get<double>();
+      }
+      if (s.target.position_mm[2] <= 0) tr.fail("position_mm", "z must be in front of the head (> 0)");
+    }
+    tr.number("speed_mm_s", s.target.speed_mm_s, 0, 10000);
+    tr.number("width_mm", s.target.width_mm, 0, 10000);
+    tr.number("height_mm", s.target.height_mm, 0, 10000);
+    tr.finish();
+  }
+  r.finish();
+}
+
+}  // namespace
+
+Config configFromJson(const json& document) {
+  Config config;
+  JsonReader r(document, "");
+  if (const json* v = r.object("http")) readHttp(JsonReader(*v, "http"), config.http);
+  if (const json* v = r.object("cameras")) readCameras(JsonReader(*v, "cameras"), config.cameras);
+  if (const json* v = r.object("servos")) readServos(JsonReader(*v, "servos"), config.servos);
+  if (const json* v = r.object("rig")) {
+    JsonReader rr(*v, "rig");
+    rr.number("baseline_mm", config.rig.baseline_mm, 1, 10000);
+    rr.finish();
+  }
+  if (const json* v = r.object("control")) readControl(JsonReader(*v, "control"), config.control);
+  if (const json* v = r.object("detector")) readDetector(JsonReader(*v, "detector"), config.detector);
+  if (const json* v = r.object("sim")) readSim(JsonReader(*v, "sim"), config.sim);
+  r.finish();
+  validateConfig(config);
+  return config;
+}
+
+void validateConfig(const Config& config) {
+  const bool sim_left = config.cameras.left == "sim";
+  const bool sim_right = config.cameras.right == "sim";
+  if (sim_left != sim_right) {
+    throw ConfigError(std::string("cameras.") + (sim_left ? "right" : "left") +
+                      ": one simulated camera needs the other simulated too (both \"sim\" or neither)");
+  }
+  if (sim_left && !config.simulatedServos()) {
+    throw ConfigError("servos.device: \"" + config.servos.device +
+                      "\" is a real Maestro, but simulated cameras render from simulated servos; "
+                      "use servos.device \"sim\" or real cameras");
+  }
+}
+
+Config loadConfigFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError(path + ": cannot be read");
+  json document;
+  try {
+    document = json::parse(in, nullptr, true, /*ignore_comments=*/true);
+  } catch (const json::parse_error& e) {
+    throw ConfigError(path + ": not valid JSON: " + e.what());
+  }
+  return configFromJson(document);
+}
+
+namespace {
+json calibrationToJson(const CameraCalibration& c) {
+  return {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"distortion", c.distortion}};
+}
+}  // namespace
+
+json configToJson(const Config& c) {
+  json joints = json::object();
+  for (Joint joint : kAllJoints) {
+    const JointConfig& j = c.servos.joint(joint);
+    joints[jointName(joint)] = {{"channel", j.channel}, {"neutral_qus", j.neutral_qus},
+                                {"min_qus", j.min_qus}, {"max_qus", j.max_qus},
+                                {"qus_per_degree", j.qus_per_degree}, {"direction", j.direction},
+                                {"speed_deg_s", j.speed_deg_s}, {"accel_deg_s2", j.accel_deg_s2},
+                                {"deadband_qus", j.deadband_qus},
+                                {"servo_speed_deg_s", j.servo_speed_deg_s}};
+  }
+  json cameras = {{"left", c.cameras.left}, {"right", c.cameras.right}, {"width", c.cameras.width},
+                  {"height", c.cameras.height}, {"fps", c.cameras.fps}, {"hfov_deg", c.cameras.hfov_deg}};
+  if (c.cameras.left_calibration || c.cameras.right_calibration) {
+    json cal = json::object();
+    if (c.cameras.left_calibration) cal["left"] = calibrationToJson(*c.cameras.left_calibration);
+    if (c.cameras.right_calibration) cal["right"] = calibrationToJson(*c.cameras.right_calibration);
+    cameras["calibration"] = cal;
+  }
+  json sim = {{"profile", c.sim.profile}, {"seed", c.sim.seed}, {"realtime", c.sim.realtime},
+              {"latency_frames", c.sim.latency_frames}, {"face_image", c.sim.face_image},
+              {"face_width_mm", c.sim.face_width_mm},
+              {"target", {{"motion", kMotions[static_cast<int>(c.sim.target.motion)]},
+                          {"position_mm", c.sim.target.position_mm},
+                          {"speed_mm_s", c.sim.target.speed_mm_s},
+                          {"width_mm", c.sim.target.width_mm},
+                          {"height_mm", c.sim.target.height_mm}}}};
+  if (c.sim.noise_sigma) sim["noise_sigma"] = *c.sim.noise_sigma;
+  if (c.sim.blur_sigma) sim["blur_sigma"] = *c.sim.blur_sigma;
+  return {
+      {"http", {{"bind", c.http.bind}, {"port", c.http.port},
+                {"max_stream_clients", c.http.max_stream_clients}, {"web_root", c.http.web_root}}},
+      {"cameras", cameras},
+      {"servos", {{"device", c.servos.device},
+                  {"model", kModels[static_cast<int>(c.servos.model)]},
+                  {"protocol", kProtocols[static_cast<int>(c.servos.protocol)]},
+                  {"device_number", c.servos.device_number},
+                  {"on_exit", kOnExit[static_cast<int>(c.servos.on_exit)]},
+                  {"read_timeout_ms", c.servos.read_timeout_ms},
+                  {"joints", joints}}},
+      {"rig", {{"baseline_mm", c.rig.baseline_mm}}},
+      {"control", {{"mode", c.control.mode},
+                   {"geometric_trigger", kTriggers[static_cast<int>(c.control.geometric_trigger)]},
+                   {"gradual_gain_qus_per_px", c.control.gradual_gain_qus_per_px},
+                   {"converge_tolerance_px", c.control.converge_tolerance_px},
+                   {"settle_margin_s", c.control.settle_margin_s},
+                   {"initial_depth_mm", c.control.initial_depth_mm},
+                   {"geometric_tilt", c.control.geometric_tilt},
+                   {"lost_after_frames", c.control.lost_after_frames},
+                   {"depth_history", c.control.depth_history}}},
+      {"detector", {{"cascade", c.detector.cascade}, {"scale_factor", c.detector.scale_factor},
+                    {"min_neighbors", c.detector.min_neighbors},
+                    {"min_size_px", c.detector.min_size_px},
+                    {"canny_pruning", c.detector.canny_pruning},
+                    {"tracking", c.detector.tracking}}},
+      {"sim", sim},
+  };
+}
+
+}  // namespace vergence
