@@ -213,7 +213,7 @@ void validateConfig(const Config& config) {
   const bool sim_left = config.cameras.left == "sim";
   const bool sim_right = config.cameras.right == "sim";
   if (sim_left != sim_right) {
-    throw ConfigError(std::string("cameras.") + (sim_left ? "right" : "left") +
+    throw ConfigError(std::string("cameras.") + (sim_left ? "left" : "right") +
                       ": one simulated camera needs the other simulated too (both \"sim\" or neither)");
   }
   if (sim_left && !config.simulatedServos()) {

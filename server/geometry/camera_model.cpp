@@ -37,7 +37,9 @@ cv::Vec3d CameraModel::pixelToRay(cv::Point2d pixel) const {
   }
   const cv::Matx33d k(fx_, 0, cx_, 0, fy_, cy_, 0, 0, 1);
   std::vector<cv::Point2d> in{pixel}, out;
-  cv::undistortPoints(in, out, k, distortion_);
+  // The default five iterations leave pixels of error near the corners of a wide lens.
+  cv::undistortPoints(in, out, k, distortion_, cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 200, 1e-12));
   return {out[0].x, out[0].y, 1.0};
 }
 

@@ -1,0 +1,113 @@
+// The configuration file: defaults, the contract's keys, and refusals that name the key.
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "vergence/config/config_loader.hpp"
+
+using namespace vergence;
+using nlohmann::json;
+
+namespace {
+std::string refusal(const json& document) {
+  try {
+    configFromJson(document);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(accepted)";
+}
+}  // namespace
+
+TEST(Config, DefaultsAreTheSimulatedSeedRig) {
+  const Config c = configFromJson(json::object());
+  EXPECT_EQ(c.http.bind, "127.0.0.1");
+  EXPECT_EQ(c.http.port, 8080);
+  EXPECT_EQ(c.cameras.left, "sim");
+  EXPECT_EQ(c.servos.device, "sim");
+  EXPECT_EQ(c.control.mode, "geometric");
+  EXPECT_EQ(c.servos.joint(Joint::Left).direction, -1);
+  EXPECT_EQ(c.servos.joint(Joint::Right).direction, 1);
+  EXPECT_EQ(c.servos.joint(Joint::Right).channel, 3);
+  EXPECT_EQ(c.servos.on_exit, OnExit::Off);
+  EXPECT_DOUBLE_EQ(c.servos.joint(Joint::Tilt).qus_per_degree, 44.8);
+}
+
+TEST(Config, TheContractsExampleLoads) {
+  const json doc = json::parse(R"({
+    "http":    { "bind": "127.0.0.1", "port": 8080 },
+    "cameras": { "left": "sim", "right": "sim", "width": 640, "height": 480, "fps": 30, "hfov_deg": 75.0 },
+    "servos":  { "device": "sim",
+                 "joints": { "pan":   { "channel": 0, "neutral_qus": 5984, "min_qus": 3968, "max_qus": 8000, "qus_per_degree": 44.8, "direction": 1 },
+                             "tilt":  { "channel": 1 },
+                             "left":  { "channel": 2, "direction": -1 },
+                             "right": { "channel": 3 } } },
+    "rig":     { "baseline_mm": 100.0 },
+    "control": { "mode": "geometric" }
+  })");
+  const Config c = configFromJson(doc);
+  EXPECT_EQ(c.servos.joint(Joint::Pan).max_qus, 8000);
+  EXPECT_EQ(c.rig.baseline_mm, 100.0);
+}
+
+TEST(Config, RefusalsNameTheKey) {
+  EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"left":{"min_qus":9000}}}})")),
+            "servos.joints.left.min_qus: 9000 is above max_qus 8000");
+  EXPECT_EQ(refusal(json::parse(R"({"cameras":{"fov":70}})")), "cameras.fov: unknown key");
+  EXPECT_EQ(refusal(json::parse(R"({"colour":1})")), "colour: unknown key");
+  EXPECT_EQ(refusal(json::parse(R"({"control":{"mode":"fast"}})")),
+            "control.mode: \"fast\" is not one of gradual, geometric, manual");
+  EXPECT_EQ(refusal(json::parse(R"({"http":{"port":70000}})")), "http.port: 70000 is outside 0..65535");
+  EXPECT_EQ(refusal(json::parse(R"({"rig":{"baseline_mm":"wide"}})")), "rig.baseline_mm: \"wide\" is not a number");
+  EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"pan":{"direction":0}}}})")),
+            "servos.joints.pan.direction: 0 is neither 1 nor -1");
+  EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"tilt":{"channel":0}}}})")),
+            "servos.joints.tilt.channel: 0 is already the channel of pan");
+  EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"tilt":{"neutral_qus":3000}}}})")),
+            "servos.joints.tilt.neutral_qus: 3000 is outside min_qus..max_qus 3968..8000");
+  EXPECT_EQ(refusal(json::parse(R"({"servos":{"on_exit":"explode"}})")),
+            "servos.on_exit: \"explode\" is not one of off, neutral, hold");
+  EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"pan":{"channel":7}}}})")),
+            "servos.joints.pan.channel: 7 is not a channel of a Maestro with 6");
+}
+
+TEST(Config, MixingSourcesIsCheckedBothWays) {
+  EXPECT_NE(refusal(json::parse(R"({"servos":{"device":"/dev/ttyACM0"}})")).find("servos.device"),
+            std::string::npos);
+  EXPECT_NE(refusal(json::parse(R"({"cameras":{"left":"0"}})")).find("cameras.right"), std::string::npos);
+  // Real cameras with simulated servos is a dry run, allowed.
+  const Config c = configFromJson(json::parse(R"({"cameras":{"left":"0","right":"1"}})"));
+  EXPECT_TRUE(c.simulatedServos());
+  EXPECT_FALSE(c.simulatedCameras());
+}
+
+TEST(Config, EffectiveConfigRoundTrips) {
+  Config c = configFromJson(json::parse(R"({"rig":{"baseline_mm":250},"servos":{"on_exit":"neutral"},
+      "sim":{"profile":"seed-like","noise_sigma":2,"target":{"motion":"figure_eight"}}})"));
+  const Config again = configFromJson(configToJson(c));
+  EXPECT_EQ(again.rig.baseline_mm, 250);
+  EXPECT_EQ(again.servos.on_exit, OnExit::Neutral);
+  EXPECT_EQ(again.sim.profile, "seed-like");
+  EXPECT_EQ(again.sim.target.motion, SimMotion::FigureEight);
+  EXPECT_EQ(configToJson(again), configToJson(c));
+}
+
+TEST(Config, ShippedConfigFilesLoad) {
+  for (const char* name : {"default.json", "seed-100mm.json", "seed-250mm.json", "hardware.example.json"}) {
+    const std::string path = std::string(VERGENCE_SOURCE_DIR) + "/config/" + name;
+    EXPECT_NO_THROW(loadConfigFile(path)) << path;
+  }
+  const Config seed = loadConfigFile(std::string(VERGENCE_SOURCE_DIR) + "/config/seed-250mm.json");
+  EXPECT_EQ(seed.rig.baseline_mm, 250);
+  EXPECT_EQ(seed.servos.joint(Joint::Left).direction, -1);
+  EXPECT_EQ(seed.servos.joint(Joint::Left).min_qus, 3968);
+}
+
+TEST(Config, UnreadableAndMalformedFilesAreRefused) {
+  EXPECT_THROW(loadConfigFile("/nonexistent/vergence.json"), ConfigError);
+  const std::string path = testing::TempDir() + "/bad.json";
+  std::ofstream(path) << "{ \"http\": ";
+  EXPECT_THROW(loadConfigFile(path), ConfigError);
+}
