@@ -1,0 +1,55 @@
+# The vergence server image: built with the project's own scripts, run with only its runtime
+# libraries, as a non-root user in the video and dialout groups. Build from the repository root:
+#   docker build -f docker/Dockerfile -t vergence .
+# or use docker/compose.yaml (profiles "sim" and "hardware"); see docs/deployment.md.
+
+# ---- build: the same dependency script and CMake build that CI proves ----
+FROM debian:bookworm AS build
+WORKDIR /src
+# The script alone first, so the package layer survives source edits.
+COPY scripts/install-deps.sh scripts/install-deps.sh
+RUN bash scripts/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
+COPY . .
+RUN cmake -S . -B /build -DVERGENCE_WERROR=ON -DVERGENCE_BUILD_TESTS=OFF -DVERGENCE_BUILD_BENCH=OFF \
+ && cmake --build /build -j"$(nproc)" \
+ && bash docker/stage-install.sh /build /stage
+
+# ---- runtime: Debian 12 again (slim: the same packages without docs and manuals) ----
+FROM debian:bookworm-slim AS runtime
+# The shared libraries vergence-server links (ldd + dpkg -S, checked by
+# tests/deploy/test_dockerfile.py), and opencv-data for the Haar cascades.
+RUN apt-get update \
+ && apt-get install -y --no-install-recommends \
+      libopencv-core406 \
+      libopencv-imgproc406 \
+      libopencv-imgcodecs406 \
+      libopencv-videoio406 \
+      libopencv-objdetect406 \
+      libopencv-calib3d406 \
+      libcpp-httplib0.11 \
+      libturbojpeg0 \
+      opencv-data \
+ && rm -rf /var/lib/apt/lists/*
+
+# video opens /dev/video*, dialout the Maestro's /dev/ttyACM*. compose.yaml adds the host's
+# group ids too (group_add), since the device nodes carry the host's numbers.
+RUN useradd --system --uid 10001 --user-group --groups video,dialout \
+      --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin vergence
+
+COPY --from=build /stage/usr/local/bin/ /usr/local/bin/
+COPY --from=build /stage/usr/local/share/vergence/ /usr/local/share/vergence/
+COPY --from=build /stage/etc/vergence/ /etc/vergence/
+
+USER vergence
+WORKDIR /usr/local/share/vergence
+# The user has no home; caches (GStreamer's registry, ...) go to /tmp, which compose mounts
+# as a tmpfs over an otherwise read-only root.
+ENV XDG_CACHE_HOME=/tmp
+EXPOSE 8080
+# vergence-healthcheck is docker/healthcheck.sh: bash's /dev/tcp, no HTTP client in the image.
+HEALTHCHECK --interval=30s --timeout=5s --start-period=30s --retries=3 \
+  CMD ["/usr/local/bin/vergence-healthcheck"]
+# Inside the container the server listens on every interface; compose publishes it on the
+# host's 127.0.0.1 only. The port is fixed here so that EXPOSE and the health check agree.
+ENTRYPOINT ["/usr/local/bin/vergence-server", "--bind", "0.0.0.0", "--port", "8080"]
+CMD ["--config", "/etc/vergence/config.json"]

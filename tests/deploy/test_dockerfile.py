@@ -1,0 +1,140 @@
+# docker/Dockerfile as text: the build stage uses the project's scripts, the runtime stage is lean.
+import os
+import re
+import subprocess
+import unittest
+
+import dockerfile
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SOURCE_DIR = os.path.abspath(os.path.join(HERE, "..", ".."))
+
+# What the build needs from the context; it must not be in .dockerignore.
+NEEDED_IN_CONTEXT = ["CMakeLists.txt", "server", "include", "web", "config", "scripts",
+                     "docker/stage-install.sh", "docker/healthcheck.sh", "tests/CMakeLists.txt",
+                     "tests/data/astronaut-head.png", "bench/CMakeLists.txt"]
+
+
+def read(path):
+    with open(os.path.join(SOURCE_DIR, path)) as f:
+        return f.read()
+
+
+class DockerfileTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.stages = dockerfile.parseDockerfile(read("docker/Dockerfile"))
+        cls.build = cls.stages[0]
+        cls.runtime = cls.stages[-1]
+
+    def testTwoStagesOnDebian12(self):
+        self.assertEqual(len(self.stages), 2)
+        self.assertEqual((self.build.base, self.build.name), ("debian:bookworm", "build"))
+        self.assertIn(self.runtime.base, ("debian:bookworm", "debian:bookworm-slim"))
+
+    def testBuildStageInstallsWithTheProjectScriptOnly(self):
+        runs = [r.args for r in self.build.all("RUN")]
+        script_runs = [r for r in runs if "install-deps.sh" in r]
+        self.assertEqual(len(script_runs), 1)
+        self.assertRegex(script_runs[0], r"^bash scripts/install-deps\.sh --build-only(\s|$)")
+        # No package comes from anywhere else: what CI proves is what the image builds with.
+        for run in runs:
+            for command in re.split(r"&&|;|\|\|", run):
+                program = command.split()[0] if command.split() else ""
+                self.assertNotIn(program, ("apt", "apt-get", "dpkg", "pip", "pip3", "npm", "curl", "wget"), run)
+        # The script is in the context before it runs, and it knows --build-only.
+        first_copy = self.build.all("COPY")[0]
+        self.assertEqual(dockerfile.copyFlags(first_copy)[1], ["scripts/install-deps.sh"])
+        self.assertIn('"--build-only"', read("scripts/install-deps.sh"))
+
+    def testBuildStageBuildsWithWarningsAsErrorsAndStages(self):
+        runs = " ".join(r.args for r in self.build.all("RUN"))
+        self.assertIn("-DVERGENCE_WERROR=ON", runs)
+        self.assertIn("cmake --build /build", runs)
+        self.assertIn("bash docker/stage-install.sh /build /stage", runs)
+
+    def testRuntimeInstallsNoDevelopmentPackages(self):
+        packages = self.runtimePackages()
+        self.assertTrue(packages)
+        for package in packages:
+            self.assertFalse(package.endswith("-dev"), package)
+            self.assertNotIn(package, ("build-essential", "cmake", "g++", "gcc"))
+        self.assertIn("opencv-data", packages)  # the Haar cascades
+        self.assertIn("--no-install-recommends", " ".join(r.args for r in self.runtime.all("RUN")))
+
+    def testRuntimePackagesAreThisDebiansNames(self):
+        # The build machine has the -dev packages, which depend on exactly these runtime ones.
+        for package in self.runtimePackages():
+            status = subprocess.run(["dpkg-query", "-W", "-f=${Status}", package],
+                                    capture_output=True, text=True, timeout=30)
+            self.assertIn("install ok installed", status.stdout, package)
+
+    def testRuntimeCopiesOnlyFromTheStagedRoot(self):
+        for copy in self.runtime.all("COPY"):
+            flags, sources, destination = dockerfile.copyFlags(copy)
+            self.assertEqual(flags.get("from"), "build", copy.args)
+            for source in sources:
+                self.assertTrue(source.startswith("/stage/"), source)
+                self.assertEqual(source[len("/stage"):], destination)
+
+    def testRunsAsANonRootUserInVideoAndDialout(self):
+        users = self.runtime.all("USER")
+        self.assertEqual(len(users), 1)
+        self.assertNotIn(users[0].args, ("root", "0"))
+        useradd = [r.args for r in self.runtime.all("RUN") if "useradd" in r.args]
+        self.assertEqual(len(useradd), 1)
+        self.assertRegex(useradd[0], r"--groups video,dialout\b")
+        self.assertRegex(useradd[0], rf"\b{re.escape(users[0].args)}$")
+
+    def testExposesAndBindsAllInterfacesInside(self):
+        self.assertEqual([e.args for e in self.runtime.all("EXPOSE")], ["8080"])
+        entrypoint = self.runtime.all("ENTRYPOINT")[-1].words()
+        self.assertEqual(entrypoint[0], "/usr/local/bin/vergence-server")
+        self.assertEqual(entrypoint[entrypoint.index("--bind") + 1], "0.0.0.0")
+        self.assertEqual(entrypoint[entrypoint.index("--port") + 1], "8080")
+        command = self.runtime.all("CMD")[-1].words()
+        self.assertEqual(command, ["--config", "/etc/vergence/config.json"])
+
+    def testHealthCheckRunsTheStagedScript(self):
+        checks = self.runtime.all("HEALTHCHECK")
+        self.assertEqual(len(checks), 1)
+        _, _, command = checks[0].args.partition("CMD")
+        self.assertEqual(dockerfile.Instruction("CMD", command).words(), ["/usr/local/bin/vergence-healthcheck"])
+        self.assertIn("/api/health", read("docker/healthcheck.sh"))
+        self.assertIn('"${source_dir}/docker/healthcheck.sh" "${stage}${prefix}/bin/vergence-healthcheck"',
+                      read("docker/stage-install.sh"))
+
+    def testContextHoldsWhatTheBuildNeeds(self):
+        ignore = dockerfile.DockerIgnore(read(".dockerignore"))
+        for path in NEEDED_IN_CONTEXT:
+            self.assertTrue(os.path.exists(os.path.join(SOURCE_DIR, path)), path)
+            self.assertFalse(ignore.excludes(path), path)
+            for root, _, files in os.walk(os.path.join(SOURCE_DIR, path)):
+                for name in files:
+                    relative = os.path.relpath(os.path.join(root, name), SOURCE_DIR)
+                    self.assertFalse(ignore.excludes(relative), relative)
+
+    def testContextLeavesBuildTreesOut(self):
+        ignore = dockerfile.DockerIgnore(read(".dockerignore"))
+        for path in ["build/CMakeCache.txt", "build-asan/unit_tests", "build-deploy/x/y.o",
+                     ".git/HEAD", "tests/browser/node_modules/playwright-core/package.json"]:
+            self.assertTrue(ignore.excludes(path), path)
+
+    def testDockerIgnoreMatcherFollowsDockerRules(self):
+        ignore = dockerfile.DockerIgnore("build*\n*.log\n!keep.log\n**/tmp\n")
+        self.assertTrue(ignore.excludes("build-x/a"))
+        self.assertFalse(ignore.excludes("src/build-x"))  # patterns anchor at the root
+        self.assertTrue(ignore.excludes("a.log"))
+        self.assertFalse(ignore.excludes("keep.log"))
+        self.assertFalse(ignore.excludes("sub/a.log"))  # * does not cross /
+        self.assertTrue(ignore.excludes("deep/er/tmp/x"))
+
+    def runtimePackages(self):
+        packages = []
+        for run in self.runtime.all("RUN"):
+            packages += dockerfile.aptInstallPackages(run.args)
+        return packages
+
+
+if __name__ == "__main__":
+    unittest.main()
