@@ -49,6 +49,7 @@ class ServoPhysics {
   void tickPulse();
   void moveHorn(double dt_s);
   bool settled() const;
+  static std::int64_t firstTickAfter(double time_s);
   double tickTime(std::int64_t index) const { return static_cast<double>(index) * kUpdatePeriodS; }
 
   ServoPhysicsParams params_;
