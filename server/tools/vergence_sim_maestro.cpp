@@ -1,0 +1,161 @@
+// vergence-sim-maestro: the simulated Maestro served on a pseudo-terminal, so the real termios
+// driver (or any Maestro client) can talk to it: `vergence-sim-maestro --link build/ttyVERGENCE`.
+#include <pty.h>
+#include <poll.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstdlib>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "vergence/rig/clock.hpp"
+#include "vergence/sim/simulated_maestro.hpp"
+
+namespace {
+
+volatile std::sig_atomic_t g_stop = 0;
+void onSignal(int) { g_stop = 1; }
+
+struct Options {
+  std::string link;
+  int channels = 6;
+  double slew_deg_s = 500;
+  double deadband_qus = 0;
+  int device_number = 12;
+};
+
+const char* kUsage =
+    "usage: vergence-sim-maestro --link PATH [--channels 6] [--slew-deg-s 500] [--deadband-qus 0]\n"
+    "                            [--device-number 12]\n"
+    "Serves a simulated Pololu Maestro (compact and Pololu protocols) on a pseudo-terminal and\n"
+    "symlinks its slave side to PATH until SIGINT or SIGTERM; the link is removed on exit.\n";
+
+bool parse(int argc, char** argv, Options& options) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (i + 1 >= argc) {
+      std::cerr << "vergence-sim-maestro: " << arg << " needs a value\n" << kUsage;
+      return false;
+    }
+    const std::string value = argv[++i];
+    try {
+      if (arg == "--link") options.link = value;
+      else if (arg == "--channels") options.channels = std::stoi(value);
+      else if (arg == "--slew-deg-s") options.slew_deg_s = std::stod(value);
+      else if (arg == "--deadband-qus") options.deadband_qus = std::stod(value);
+      else if (arg == "--device-number") options.device_number = std::stoi(value);
+      else {
+        std::cerr << "vergence-sim-maestro: unknown option " << arg << "\n" << kUsage;
+        return false;
+      }
+    } catch (const std::exception&) {
+      std::cerr << "vergence-sim-maestro: " << arg << ": bad value " << value << "\n";
+      return false;
+    }
+  }
+  if (options.link.empty()) {
+    std::cerr << "vergence-sim-maestro: --link PATH is required\n" << kUsage;
+    return false;
+  }
+  if (options.channels < 1 || options.channels > 24 || options.slew_deg_s <= 0 || options.deadband_qus < 0) {
+    std::cerr << "vergence-sim-maestro: channels must be 1..24, slew positive, deadband not negative\n";
+    return false;
+  }
+  return true;
+}
+
+bool writeAll(int fd, const std::vector<std::uint8_t>& bytes) {
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return false;
+    done += static_cast<std::size_t>(n);
+  }
+  return true;
+}
+
+// An old link from a run that was killed is replaced; anything else at PATH is not ours.
+bool makeLink(const std::string& target, const std::string& link) {
+  struct stat st {};
+  if (::lstat(link.c_str(), &st) == 0) {
+    if (!S_ISLNK(st.st_mode)) {
+      std::cerr << "vergence-sim-maestro: " << link << " exists and is not a symlink; not replacing it\n";
+      return false;
+    }
+    ::unlink(link.c_str());
+  }
+  if (::symlink(target.c_str(), link.c_str()) != 0) {
+    std::cerr << "vergence-sim-maestro: cannot create " << link << ": " << std::strerror(errno) << "\n";
+    return false;
+  }
+  return true;
+}
+
+void serve(int master, vergence::sim::SimulatedMaestro& maestro) {
+  std::vector<std::uint8_t> buffer(256);
+  while (!g_stop) {
+    pollfd p{master, POLLIN, 0};
+    const int ready = ::poll(&p, 1, 50);
+    if (ready <= 0) continue;  // timeout, or EINTR from the stop signal
+    const ssize_t n = ::read(master, buffer.data(), buffer.size());
+    if (n <= 0) {
+      ::usleep(10000);  // no client side open right now; we hold the slave, so this is brief
+      continue;
+    }
+    const auto reply = maestro.receive(std::span(buffer.data(), static_cast<std::size_t>(n)));
+    if (!reply.empty() && !writeAll(master, reply)) std::cerr << "vergence-sim-maestro: reply lost\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options options;
+  if (!parse(argc, argv, options)) return 2;
+
+  termios raw{};
+  ::cfmakeraw(&raw);
+  int master = -1, slave = -1;
+  char name[256] = {};
+  if (::openpty(&master, &slave, name, &raw, nullptr) != 0) {
+    std::cerr << "vergence-sim-maestro: openpty: " << std::strerror(errno) << "\n";
+    return 1;
+  }
+  if (!makeLink(name, options.link)) return 1;
+
+  struct sigaction action {};
+  action.sa_handler = onSignal;  // no SA_RESTART: poll returns and the loop sees the flag
+  ::sigaction(SIGINT, &action, nullptr);
+  ::sigaction(SIGTERM, &action, nullptr);
+
+  vergence::sim::ServoPhysicsParams params;
+  params.slew_deg_s = options.slew_deg_s;
+  params.deadband_qus = options.deadband_qus;
+  vergence::rig::SteadyClock clock;
+  vergence::sim::SimulatedMaestro maestro(
+      clock, std::vector<vergence::sim::ServoPhysicsParams>(static_cast<std::size_t>(options.channels), params),
+      options.device_number);
+
+  std::cout << "vergence-sim-maestro: " << options.channels << " channels on " << options.link << " -> " << name
+            << std::endl;
+  // The slave stays open here so the master never sees a hangup between clients.
+  serve(master, maestro);
+
+  ::unlink(options.link.c_str());
+  ::close(slave);
+  ::close(master);
+  std::cout << "vergence-sim-maestro: stopped, " << maestro.commandsReceived() << " commands served" << std::endl;
+  return 0;
+}
