@@ -103,7 +103,9 @@ bool MaestroServoController::setTargets(const rig::JointPositions& targets_qus) 
     last_targets_ = clamped;  // re-sent after a reconnect, even if this send fails
   }
   targets_sent_ = true;
+  const bool was_open = port_ != nullptr;
   if (!ensureOpenLocked()) return false;
+  if (!was_open) return port_ != nullptr;  // the reopen has just sent these targets
   return sendLocked(encodeTargets(config_, clamped));
 }
 
