@@ -1,0 +1,44 @@
+// The HTTP server: cpp-httplib with every route area registered, a pool sized for the capped
+// stream clients, JSON errors for everything httplib answers itself (404, 413, ...).
+#pragma once
+
+#include <memory>
+#include <thread>
+
+#include "vergence/api/router.hpp"
+#include "vergence/api/services.hpp"
+#include "vergence/config/config.hpp"
+
+namespace httplib { class Server; }
+
+namespace vergence::api {
+
+inline constexpr int kMaxEventClients = 16;
+inline constexpr int kRequestWorkers = 16;  // short requests, beside the long-lived streams
+
+class HttpServer {
+ public:
+  HttpServer(Services& services, const HttpConfig& http);
+  ~HttpServer();
+  HttpServer(const HttpServer&) = delete;
+  HttpServer& operator=(const HttpServer&) = delete;
+
+  // Binds http.bind:http.port (0: a free port) and serves on its own thread. Returns the port;
+  // throws std::runtime_error when the address cannot be bound.
+  int start();
+  // Stops accepting, ends every connection and joins. Long-lived streams end when the hub closes.
+  void stop();
+  int port() const { return port_; }
+  const Router& router() const { return router_; }
+
+ private:
+  void configure(Services& services);
+
+  HttpConfig http_;
+  std::unique_ptr<httplib::Server> server_;
+  Router router_;
+  std::jthread thread_;
+  int port_ = -1;
+};
+
+}  // namespace vergence::api

@@ -1,0 +1,27 @@
+// What the route areas may use: the loop (commands, status), the frame hub, the rig (only for
+// its simulation control), the running configuration and the client caps. Borrowed, not owned.
+#pragma once
+
+#include <string>
+
+#include "vergence/api/client_limiter.hpp"
+#include "vergence/api/request_counters.hpp"
+#include "vergence/api/shared_config.hpp"
+#include "vergence/hub/frame_hub.hpp"
+#include "vergence/loop/control_loop.hpp"
+#include "vergence/rig/rig.hpp"
+
+namespace vergence::api {
+
+struct Services {
+  loop::ControlLoop& loop;
+  hub::FrameHub& hub;
+  rig::Rig& rig;
+  SharedConfig& config;
+  ClientLimiter& streams;   // MJPEG clients, http.max_stream_clients
+  ClientLimiter& events;    // SSE clients
+  RequestCounters& requests;
+  std::string web_root;     // folder of index.html, app.js, style.css
+};
+
+}  // namespace vergence::api

@@ -1,0 +1,58 @@
+// The whole server in one object: the rig the configuration describes, the control loop, the
+// frame hub and the HTTP server, started and stopped in order. Used by main and by the
+// in-process API tests (port 0: an ephemeral port).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "vergence/api/client_limiter.hpp"
+#include "vergence/api/http_server.hpp"
+#include "vergence/api/request_counters.hpp"
+#include "vergence/api/services.hpp"
+#include "vergence/api/shared_config.hpp"
+#include "vergence/config/config.hpp"
+#include "vergence/hub/frame_hub.hpp"
+#include "vergence/loop/control_loop.hpp"
+#include "vergence/rig/rig.hpp"
+
+namespace vergence::app {
+
+class Application {
+ public:
+  // Makes the rig with makeRig (throws std::runtime_error naming the part that failed).
+  explicit Application(const Config& config);
+  Application(const Config& config, std::unique_ptr<rig::Rig> rig);
+  ~Application();
+  Application(const Application&) = delete;
+  Application& operator=(const Application&) = delete;
+
+  // Starts the loop, then serves HTTP; returns the bound port. Throws when it cannot bind.
+  int start();
+  // Streams end, HTTP stops, the loop stops, the servos do what servos.on_exit says. Idempotent.
+  void stop();
+
+  int port() const { return http_->port(); }
+  std::string url() const;
+  loop::ControlLoop& loop() { return *loop_; }
+  hub::FrameHub& hub() { return hub_; }
+  rig::Rig& rig() { return *rig_; }
+  const api::HttpServer& http() const { return *http_; }
+
+ private:
+  void applyOnExit();
+
+  Config config_;
+  std::unique_ptr<rig::Rig> rig_;
+  hub::FrameHub hub_;
+  std::unique_ptr<loop::ControlLoop> loop_;
+  api::SharedConfig shared_config_;
+  api::ClientLimiter stream_clients_;
+  api::ClientLimiter event_clients_;
+  api::RequestCounters requests_;
+  std::unique_ptr<api::Services> services_;
+  std::unique_ptr<api::HttpServer> http_;
+  bool running_ = false;
+};
+
+}  // namespace vergence::app

@@ -1,0 +1,91 @@
+// GET / PATCH /api/config: the effective configuration, and the parameters that may change
+// while running (baseline, FoV, control, detector), validated exactly like the file.
+#include <nlohmann/json.hpp>
+
+#include "vergence/api/http_json.hpp"
+#include "vergence/api/openapi_doc.hpp"
+#include "vergence/api/routes.hpp"
+#include "vergence/config/config_loader.hpp"
+
+namespace vergence::api {
+namespace {
+
+using nlohmann::json;
+
+// Everything a PATCH may not touch: the document with the run-time keys taken out.
+json fixedPart(json document) {
+  document.erase("control");
+  document.erase("detector");
+  document["rig"].erase("baseline_mm");
+  document["cameras"].erase("hfov_deg");
+  return document;
+}
+
+// The first JSON pointer where two documents differ, as a dotted key ("http.port").
+std::string firstDifference(const json& before, const json& after) {
+  const json patch = json::diff(before, after);
+  if (patch.empty()) return {};
+  std::string key = patch.front().at("path").get<std::string>().substr(1);
+  for (char& c : key) {
+    if (c == '/') c = '.';
+  }
+  return key;
+}
+
+// The stored configuration with the loop's live mode (PUT /api/mode changes it without a PATCH).
+Config effectiveConfig(const Services& services) {
+  Config config = services.config.get();
+  config.control.mode = services.loop.status().mode;
+  return config;
+}
+
+loop::RuntimeParameters runtimeParametersOf(const Config& config) {
+  return {config.rig.baseline_mm, config.cameras.hfov_deg, config.control, config.detector};
+}
+
+void handlePatch(const httplib::Request& req, httplib::Response& res, Services& services) {
+  const auto body = parseObjectBody(req, res);
+  if (!body) return;
+  std::lock_guard patching(services.config.patchMutex());
+  const Config current = effectiveConfig(services);
+  const json before = configToJson(current);
+  json merged = before;
+  merged.merge_patch(*body);
+  Config next;
+  try {
+    next = configFromJson(merged);
+  } catch (const ConfigError& e) {
+    sendError(res, 400, "bad value", e.what());
+    return;
+  }
+  const json after = configToJson(next);
+  if (const std::string key = firstDifference(fixedPart(before), fixedPart(after)); !key.empty()) {
+    sendError(res, 400, "bad value",
+              key + " cannot change at run time (only rig.baseline_mm, cameras.hfov_deg, control.*, detector.*)");
+    return;
+  }
+  if (!answerCommand(services.loop.setRuntimeParameters(runtimeParametersOf(next)), res)) return;
+  if (next.control.mode != current.control.mode &&
+      !answerCommand(services.loop.setMode(next.control.mode), res)) {
+    return;
+  }
+  services.config.set(next);
+  sendJson(res, after);
+}
+
+}  // namespace
+
+void registerConfigRoutes(Router& router, Services& services) {
+  router.add(Method::Get, "/api/config", doc::operation("The effective configuration, every key", "config"),
+             [&](const httplib::Request&, httplib::Response& res) {
+               sendJson(res, configToJson(effectiveConfig(services)));
+             });
+  json patch_op = doc::operation(
+      "Change run-time parameters (JSON merge patch): rig.baseline_mm, cameras.hfov_deg, control.*, detector.*",
+      "config");
+  doc::withBody(patch_op, {{"type", "object"}});
+  router.add(Method::Patch, "/api/config", patch_op,
+             [&](const httplib::Request& req, httplib::Response& res) { handlePatch(req, res, services); });
+}
+
+}  // namespace vergence::api

@@ -1,0 +1,129 @@
+// /api/health (ok / degraded / down, with the reasons) and /metrics (Prometheus text format).
+#include <algorithm>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "vergence/api/http_json.hpp"
+#include "vergence/api/openapi_doc.hpp"
+#include "vergence/api/routes.hpp"
+
+namespace vergence::api {
+namespace {
+
+using nlohmann::json;
+
+enum class Level { Ok = 0, Degraded = 1, Down = 2 };
+const char* levelName(Level level) {
+  return level == Level::Ok ? "ok" : level == Level::Degraded ? "degraded" : "down";
+}
+
+struct Check {
+  Level level = Level::Ok;
+  std::vector<std::string> reasons;
+  void add(Level at, std::string reason) {
+    level = std::max(level, at);
+    reasons.push_back(std::move(reason));
+  }
+  json toJson() const { return {{"state", levelName(level)}, {"reasons", reasons}}; }
+};
+
+Check cameraCheck(const rig::StereoCameraStatus& cameras) {
+  Check check;
+  const int down = (cameras.left.ok ? 0 : 1) + (cameras.right.ok ? 0 : 1);
+  for (const auto& [name, camera] : {std::pair{"left", &cameras.left}, std::pair{"right", &cameras.right}}) {
+    if (!camera->ok) {
+      check.add(down == 2 ? Level::Down : Level::Degraded,
+                std::string(name) + " camera (" + camera->source + "): " +
+                    (camera->error.empty() ? "no frames" : camera->error));
+    }
+  }
+  return check;
+}
+
+Check servoCheck(const rig::ServoControllerStatus& servos) {
+  Check check;
+  if (!servos.connected && !servos.dry_run) {
+    check.add(Level::Degraded, "servos (" + servos.device + "): " + (servos.error.empty() ? "not connected" : servos.error));
+  }
+  if (servos.error_bits != 0) check.add(Level::Degraded, "servos: Maestro error bits " + std::to_string(servos.error_bits));
+  return check;
+}
+
+Check loopCheck(const loop::LoopStatus& status, double camera_fps, bool have_frame) {
+  Check check;
+  if (!have_frame) check.add(Level::Down, "loop: no frame processed yet");
+  if (have_frame && status.loop_hz < 0.5 * camera_fps) {
+    std::ostringstream reason;
+    reason << "loop: " << status.loop_hz << " Hz, under half the cameras' " << camera_fps << " fps";
+    check.add(status.loop_hz <= 0 ? Level::Down : Level::Degraded, reason.str());
+  }
+  return check;
+}
+
+json healthJson(Services& services, Level& overall) {
+  const loop::LoopStatus status = services.loop.status();
+  const Check cameras = cameraCheck(status.cameras);
+  const Check servos = servoCheck(status.servo_controller);
+  const Check loop = loopCheck(status, services.config.get().cameras.fps, services.hub.latest() != nullptr);
+  overall = std::max({cameras.level, servos.level, loop.level});
+  std::vector<std::string> reasons;
+  for (const Check* c : {&cameras, &servos, &loop}) reasons.insert(reasons.end(), c->reasons.begin(), c->reasons.end());
+  return {{"state", levelName(overall)}, {"reasons", reasons},
+          {"checks", {{"cameras", cameras.toJson()}, {"servos", servos.toJson()}, {"loop", loop.toJson()}}}};
+}
+
+void metric(std::ostringstream& out, const std::string& name, const std::string& type,
+            const std::string& help, double value) {
+  out << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n'
+      << name << ' ' << value << '\n';
+}
+
+std::string metricsText(Services& services) {
+  const loop::LoopStatus s = services.loop.status();
+  const hub::HubStats hub = services.hub.stats();
+  std::ostringstream out;
+  out.precision(10);
+  metric(out, "vergence_loop_hz", "gauge", "Control cycles per second.", s.loop_hz);
+  metric(out, "vergence_frames_total", "counter", "Stereo frames processed.", double(s.frame));
+  metric(out, "vergence_detect_ms", "gauge", "Face detection time of the last cycle, both eyes (ms).", s.detect_ms);
+  metric(out, "vergence_latency_ms", "gauge", "Capture to servo command, last cycle (ms).", s.latency_ms);
+  metric(out, "vergence_frames_dropped_total", "counter", "Frames the loop did not take in time.", double(s.frames_dropped));
+  metric(out, "vergence_frames_skipped_settling_total", "counter", "Frames skipped while servos settled.", double(s.frames_skipped_settling));
+  metric(out, "vergence_camera_frames_dropped_total", "counter", "Frames overwritten in the camera readers.",
+         double(s.cameras.left.dropped + s.cameras.right.dropped));
+  metric(out, "vergence_servo_commands_total", "counter", "Commands sent to the servo controller.", double(s.servo_controller.commands_sent));
+  metric(out, "vergence_servo_reconnects_total", "counter", "Servo controller reconnects.", double(s.servo_controller.reconnects));
+  metric(out, "vergence_fixations_total", "counter", "Geometric fixations commanded.", double(s.fixations));
+  metric(out, "vergence_converged", "gauge", "1 when the fixation has settled on the target.", s.converged ? 1 : 0);
+  if (s.depth_mm) metric(out, "vergence_depth_mm", "gauge", "Measured depth of the fixation point (mm).", *s.depth_mm);
+  metric(out, "vergence_stream_clients", "gauge", "MJPEG clients connected.", services.streams.active());
+  metric(out, "vergence_stream_clients_refused_total", "counter", "MJPEG clients refused at the cap.", double(services.streams.refused()));
+  metric(out, "vergence_event_clients", "gauge", "Server-Sent Events clients connected.", services.events.active());
+  metric(out, "vergence_hub_frames_total", "counter", "Frames published to the hub.", double(hub.published));
+  metric(out, "vergence_jpeg_encodes_total", "counter", "JPEG encodings (one per frame and option set asked for).", double(hub.encodes));
+  out << "# HELP vergence_http_requests_total HTTP requests answered, by status code.\n"
+      << "# TYPE vergence_http_requests_total counter\n";
+  for (const auto& [code, count] : services.requests.snapshot()) {
+    out << "vergence_http_requests_total{code=\"" << code << "\"} " << count << '\n';
+  }
+  return out.str();
+}
+
+}  // namespace
+
+void registerHealthRoutes(Router& router, Services& services) {
+  json health_op = doc::operation("Camera, servo and loop state: ok, degraded or down, with reasons", "health");
+  health_op["responses"]["503"] = {{"description", "down"}, {"content", {{"application/json", json::object()}}}};
+  router.add(Method::Get, "/api/health", health_op, [&](const httplib::Request&, httplib::Response& res) {
+    Level overall = Level::Ok;
+    const json body = healthJson(services, overall);
+    sendJson(res, body, overall == Level::Down ? 503 : 200);
+  });
+  router.add(Method::Get, "/metrics", doc::operation("Prometheus metrics", "health", "text/plain"),
+             [&](const httplib::Request&, httplib::Response& res) {
+               res.set_content(metricsText(services), "text/plain; version=0.0.4");
+             });
+}
+
+}  // namespace vergence::api

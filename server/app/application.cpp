@@ -1,0 +1,68 @@
+// Wiring and ordered start/stop of rig, loop, hub and HTTP server.
+#include "vergence/app/application.hpp"
+
+#include "vergence/api/static_files.hpp"
+#include "vergence/app/rig_factory.hpp"
+
+namespace vergence::app {
+
+Application::Application(const Config& config) : Application(config, makeRig(config)) {}
+
+Application::Application(const Config& config, std::unique_ptr<rig::Rig> rig)
+    : config_(config),
+      rig_(std::move(rig)),
+      loop_(std::make_unique<loop::ControlLoop>(config_, *rig_, &hub_)),
+      shared_config_(config_),
+      stream_clients_(config_.http.max_stream_clients),
+      event_clients_(api::kMaxEventClients) {
+  services_ = std::make_unique<api::Services>(api::Services{
+      *loop_, hub_, *rig_, shared_config_, stream_clients_, event_clients_, requests_,
+      api::findWebRoot(config_.http.web_root)});
+  http_ = std::make_unique<api::HttpServer>(*services_, config_.http);
+}
+
+Application::~Application() { stop(); }
+
+int Application::start() {
+  loop_->start();
+  running_ = true;
+  try {
+    return http_->start();
+  } catch (...) {
+    stop();
+    throw;
+  }
+}
+
+void Application::stop() {
+  if (!running_) return;
+  running_ = false;
+  hub_.close();   // wakes every stream and event client so their pool threads return
+  http_->stop();
+  loop_->stop();
+  applyOnExit();
+}
+
+void Application::applyOnExit() {
+  rig::ServoController& servos = rig_->servos();
+  switch (config_.servos.on_exit) {
+    case OnExit::Off:
+      servos.relax();
+      break;
+    case OnExit::Neutral: {
+      rig::JointPositions neutral{};
+      for (Joint joint : kAllJoints) neutral[static_cast<int>(joint)] = config_.servos.joint(joint).neutral_qus;
+      servos.setTargets(neutral);
+      break;
+    }
+    case OnExit::Hold:
+      break;
+  }
+}
+
+std::string Application::url() const {
+  const std::string host = config_.http.bind == "0.0.0.0" ? "127.0.0.1" : config_.http.bind;
+  return "http://" + host + ":" + std::to_string(port());
+}
+
+}  // namespace vergence::app
