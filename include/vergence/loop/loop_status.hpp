@@ -22,6 +22,7 @@ struct JointStatus {
   double angle_deg = 0;
   bool at_limit = false;    // the controller asked for more than the limits allow
   bool below_deadband = false;  // the last correction was smaller than the deadband
+  std::uint64_t moves = 0;      // commands that changed this joint's target
 };
 
 struct DepthSample {
@@ -49,6 +50,8 @@ struct LoopStatus {
   std::uint64_t frames_skipped_settling = 0;
   std::uint64_t frames_dropped = 0;
   std::uint64_t fixations = 0;       // geometric commands issued
+  std::string last_command;          // fixate | step | ray search | sweep | jog | look | recenter
+  std::optional<double> match_score; // stereo patch correlation when disparity was refined
   rig::StereoCameraStatus cameras;
   rig::ServoControllerStatus servo_controller;
 };

@@ -1,0 +1,57 @@
+// The controller interface: one stereo observation and the head's state in, servo targets
+// out. Manual, gradual and geometric modes implement it; the loop owns clamping, deadband
+// handling and settling (move_planner.hpp, settle_model.hpp).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "vergence/control/control_context.hpp"
+#include "vergence/geometry/head_kinematics.hpp"
+#include "vergence/vision/stereo_face_finder.hpp"
+
+namespace vergence::control {
+
+// How a joint treats a change smaller than its deadband.
+enum class MovePolicy {
+  SendAsIs,    // send it (gradual steps accumulate in the target until the horn follows)
+  HoldIfSmall, // not worth a move: keep the joint where it is
+  Decisive,    // must arrive: overshoot and return so that both moves exceed the deadband
+};
+
+struct HeadState {
+  geometry::HeadAngles angles;   // commanded (the targets last sent)
+  double time_s = 0;
+  std::optional<double> depth_mm;  // the latest depth reading, if any
+};
+
+struct ControlCommand {
+  geometry::HeadAngles angles;
+  std::array<MovePolicy, 4> policy{MovePolicy::SendAsIs, MovePolicy::SendAsIs,
+                                   MovePolicy::SendAsIs, MovePolicy::SendAsIs};
+  bool fixation = false;   // a geometric fixation (counted), not a search or a step
+  std::string reason;      // "fixate", "step", "ray search", "sweep"
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual std::string name() const = 0;
+  // Called once per settled frame; nullopt holds the head still.
+  virtual std::optional<ControlCommand> update(const vision::StereoFaces& faces,
+                                               const HeadState& head) = 0;
+  // Start again (after recenter or a mode change).
+  virtual void reset() = 0;
+  // One fixation on request (the seed's space key); false when the mode has none.
+  virtual bool requestFixation() { return false; }
+  virtual void setContext(const ControlContext& context) = 0;
+};
+
+// Both eyes see the face within the tolerance of their image centres.
+bool facesOnTarget(const vision::StereoFaces& faces, const geometry::CameraModel& camera,
+                   double tolerance_px);
+// The largest distance of either eye's face centre from the principal point (inf without both).
+double worstOffsetPx(const vision::StereoFaces& faces, const geometry::CameraModel& camera);
+
+}  // namespace vergence::control

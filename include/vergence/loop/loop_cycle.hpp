@@ -1,0 +1,96 @@
+// One control cycle and the state it carries between frames: the loop thread's side of
+// ControlLoop. Everything here runs on whichever thread calls step(); only status() and
+// depthHistory() are read from other threads, as copies under a short lock.
+#pragma once
+
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vergence/config/config.hpp"
+#include "vergence/control/control_context.hpp"
+#include "vergence/control/controller.hpp"
+#include "vergence/control/depth_estimator.hpp"
+#include "vergence/control/settle_model.hpp"
+#include "vergence/loop/frame_sink.hpp"
+#include "vergence/loop/loop_status.hpp"
+#include "vergence/rig/rig.hpp"
+#include "vergence/vision/stereo_face_finder.hpp"
+
+namespace vergence::loop {
+
+class LoopCycle {
+ public:
+  // Readings averaged for depth_mm while a fixation holds (cleared by every move).
+  static constexpr std::size_t kDepthAverage = 5;
+
+  LoopCycle(const Config& config, rig::Rig& rig, FrameSink* sink);
+
+  std::optional<rig::StereoFrame> waitFrame(double timeout_s);
+  void noFrame();
+  void process(const rig::StereoFrame& frame);
+
+  void setMode(const std::string& mode);
+  void jog(Joint joint, double delta_deg);
+  void recenter();
+  void lookAt(const cv::Vec3d& point_mm);
+  void lookAtPixel(geometry::Eye eye, cv::Point2d pixel, std::optional<double> depth_mm);
+  void requestFixation();
+  void setParameters(double baseline_mm, double hfov_deg, const ControlConfig& control,
+                     const DetectorConfig& detector);
+
+  bool insideImage(cv::Point2d pixel) const;
+  LoopStatus status() const;
+  std::vector<DepthSample> depthHistory() const;
+
+ private:
+  void ensureStarted();
+  void send(const rig::JointPositions& targets);
+  void commandAngles(const geometry::HeadAngles& angles);
+  void apply(const control::ControlCommand& command, const vision::StereoFaces& faces);
+  void shiftTracks(const vision::StereoFaces& faces, const geometry::HeadAngles& from,
+                   const geometry::HeadAngles& to);
+  void measureDepth(const vision::StereoFaces& faces, double time_s);
+  void updateTarget(const vision::StereoFaces& faces);
+  void publish(const rig::StereoFrame& frame, double time_s, bool processed);
+  geometry::HeadAngles angles() const;
+
+  Config config_;
+  rig::Rig& rig_;
+  FrameSink* sink_;
+  control::ControlContext context_;
+  std::unique_ptr<control::Controller> controller_;
+  vision::StereoFaceFinder finder_;
+  control::SettleModel settle_;
+  int width_, height_;
+
+  bool started_ = false;
+  rig::JointPositions targets_{};
+  std::optional<rig::JointPositions> pending_return_;  // the second half of an overshoot
+  std::array<std::optional<FaceBox>, 2> faces_;
+  std::vector<double> readings_;          // depth readings since the last move
+  std::optional<control::DepthReading> depth_;
+  std::optional<double> depth_mean_mm_;
+  bool converged_ = false;
+  bool had_target_ = false;
+  int missing_frames_ = 0;
+  std::string target_ = "searching";
+  double last_frame_time_ = -1;
+  double loop_hz_ = 0;
+  double latency_ms_ = 0;
+  double detect_ms_ = 0;
+  std::uint64_t frame_ = 0;
+  std::uint64_t skipped_ = 0;
+  std::uint64_t fixations_ = 0;
+  std::array<JointStatus, 4> joints_{};
+  std::string last_command_;
+
+  mutable std::mutex status_mutex_;
+  LoopStatus status_;
+  std::deque<DepthSample> history_;
+};
+
+}  // namespace vergence::loop

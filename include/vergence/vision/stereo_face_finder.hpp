@@ -1,0 +1,50 @@
+// Both eyes' face search for one stereo frame: the two trackers run in parallel, the stereo
+// choice picks one face per eye, and the patch correlation refines the right eye's centre to
+// the left's face point below a pixel.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "vergence/config/config.hpp"
+#include "vergence/rig/stereo_camera.hpp"
+#include "vergence/vision/face_tracker.hpp"
+#include "vergence/vision/stereo_face_chooser.hpp"
+#include "vergence/vision/subpixel_match.hpp"
+
+namespace vergence::vision {
+
+struct FaceMeasurement {
+  cv::Rect2d box;
+  cv::Point2d centre;   // sub-pixel; in the right eye the left's face point when refined
+  bool tracked = false;
+  double detect_ms = 0;
+  int neighbours = 0;
+};
+
+struct StereoFaces {
+  std::array<std::optional<FaceMeasurement>, 2> eyes;  // left, right
+  std::optional<double> match_score;                   // set when the centres were refined
+  std::array<std::size_t, 2> candidates{};             // faces each eye's detector returned
+  double detect_ms = 0;                                // both eyes, wall time
+  bool both() const { return eyes[0] && eyes[1]; }
+};
+
+class StereoFaceFinder {
+ public:
+  StereoFaceFinder(const DetectorConfig& config, int lost_after_frames);
+
+  StereoFaces find(const rig::StereoFrame& frame);
+  // The head turned: shift each eye's track by the image motion it causes.
+  void shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px);
+  void reset();
+  bool tracking(int eye) const { return trackers_[eye].tracking(); }
+
+ private:
+  std::array<FaceTracker, 2> trackers_;
+  std::array<cv::Mat, 2> gray_;
+};
+
+}  // namespace vergence::vision

@@ -1,0 +1,47 @@
+// Fixating a point with the neck clamped to its range.
+#include "vergence/control/aim.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vergence/geometry/joint_mapping.hpp"
+
+namespace vergence::control {
+
+namespace {
+
+double clampToRange(const JointConfig& joint, double angle_deg) {
+  const geometry::AngleRange range = geometry::angleRange(joint);
+  return std::clamp(angle_deg, range.low_deg, range.high_deg);
+}
+
+double keepIfSmall(const JointConfig& joint, double wanted_deg, double current_deg, bool keep) {
+  if (!keep) return wanted_deg;
+  const double change_qus = std::abs(wanted_deg - current_deg) * joint.qus_per_degree;
+  return change_qus < joint.deadband_qus ? current_deg : wanted_deg;
+}
+
+}  // namespace
+
+std::optional<geometry::HeadAngles> aimAt(const ControlContext& context, const cv::Vec3d& point_mm,
+                                          const geometry::HeadAngles& current,
+                                          bool keep_small_neck_moves) {
+  const auto ideal = context.head.lookAt(point_mm);
+  if (!ideal) return std::nullopt;
+  const JointConfig& pan = context.servos.joint(Joint::Pan);
+  const JointConfig& tilt = context.servos.joint(Joint::Tilt);
+  const double pan_deg = keepIfSmall(pan, clampToRange(pan, ideal->pan_deg), current.pan_deg,
+                                     keep_small_neck_moves);
+  const double tilt_deg = keepIfSmall(tilt, clampToRange(tilt, ideal->tilt_deg),
+                                      current.tilt_deg, keep_small_neck_moves);
+  if (pan_deg == ideal->pan_deg && tilt_deg == ideal->tilt_deg) return ideal;
+  return context.head.vergeOn(point_mm, pan_deg, tilt_deg);
+}
+
+cv::Vec3d pointAhead(const ControlContext& context, double pan_deg, double tilt_deg,
+                     double depth_mm) {
+  const geometry::Pose head = context.head.headPose({pan_deg, tilt_deg, 0, 0});
+  return head.toWorld(cv::Vec3d(0, 0, depth_mm));
+}
+
+}  // namespace vergence::control

@@ -1,0 +1,244 @@
+// The control thread: capture -> detect -> control -> command, once per stereo frame.
+#include "vergence/loop/control_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+#include "vergence/control/aim.hpp"
+#include "vergence/control/controller_factory.hpp"
+#include "vergence/control/depth_estimator.hpp"
+#include "vergence/control/image_motion.hpp"
+#include "vergence/control/move_planner.hpp"
+#include "vergence/control/settle_model.hpp"
+#include "vergence/geometry/joint_mapping.hpp"
+#include "vergence/geometry/triangulation.hpp"
+#include "vergence/loop/loop_cycle.hpp"
+#include "vergence/vision/stereo_face_finder.hpp"
+
+namespace vergence::loop {
+
+namespace {
+
+bool finite(const cv::Vec3d& v) {
+  return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]);
+}
+
+CommandResult badRequest(const std::string& error, const std::string& detail) {
+  return {CommandResult::Code::BadRequest, error, detail};
+}
+
+CommandResult conflict(const std::string& mode, const std::string& what) {
+  return {CommandResult::Code::Conflict, what + " needs manual mode",
+          "the head is in " + mode + " mode; PUT /api/mode {\"mode\": \"manual\"} first"};
+}
+
+std::string modeList() {
+  std::string list;
+  for (const auto& m : control::controllerModes()) list += (list.empty() ? "" : ", ") + m;
+  return list;
+}
+
+CommandResult validateParameters(const RuntimeParameters& p) {
+  if (!(std::isfinite(p.baseline_mm) && p.baseline_mm > 0)) {
+    return badRequest("bad baseline_mm", "must be a positive number of millimetres");
+  }
+  if (!(std::isfinite(p.hfov_deg) && p.hfov_deg > 1 && p.hfov_deg < 179)) {
+    return badRequest("bad hfov_deg", "must lie between 1 and 179 degrees");
+  }
+  const ControlConfig& c = p.control;
+  if (!control::makeController(c.mode, {})) {
+    return badRequest("unknown mode '" + c.mode + "'", "valid modes: " + modeList());
+  }
+  if (!(std::isfinite(c.gradual_gain_qus_per_px) && c.gradual_gain_qus_per_px > 0) ||
+      !(std::isfinite(c.converge_tolerance_px) && c.converge_tolerance_px > 0) ||
+      !(std::isfinite(c.settle_margin_s) && c.settle_margin_s >= 0) ||
+      !(std::isfinite(c.initial_depth_mm) && c.initial_depth_mm >= 0) ||
+      c.lost_after_frames < 1 || c.depth_history < 1) {
+    return badRequest("bad control parameter",
+                      "gain and tolerance positive, margin and initial depth >= 0, counts >= 1");
+  }
+  const DetectorConfig& d = p.detector;
+  if (!(std::isfinite(d.scale_factor) && d.scale_factor > 1.0) || d.min_neighbors < 0 ||
+      d.min_size_px < 1) {
+    return badRequest("bad detector parameter",
+                      "scale_factor above 1, min_neighbors >= 0, min_size_px >= 1");
+  }
+  return CommandResult::ok();
+}
+
+}  // namespace
+
+class ControlLoop::Impl {
+ public:
+  Impl(const Config& config, rig::Rig& rig, FrameSink* sink)
+      : cycle_(config, rig, sink), mode_(config.control.mode), parameters_(parametersOf(config)) {}
+
+  static RuntimeParameters parametersOf(const Config& config) {
+    return {config.rig.baseline_mm, config.cameras.hfov_deg, config.control, config.detector};
+  }
+
+  void enqueue(std::function<void(LoopCycle&)> command) {
+    std::lock_guard lock(queue_mutex_);
+    queue_.push_back(std::move(command));
+  }
+
+  void drain() {
+    std::vector<std::function<void(LoopCycle&)>> commands;
+    {
+      std::lock_guard lock(queue_mutex_);
+      commands.swap(queue_);
+    }
+    for (auto& command : commands) command(cycle_);
+  }
+
+  bool step(double timeout_s) {
+    std::lock_guard lock(step_mutex_);
+    drain();
+    auto frame = cycle_.waitFrame(timeout_s);
+    drain();
+    if (!frame) {
+      cycle_.noFrame();
+      return false;
+    }
+    cycle_.process(*frame);
+    return true;
+  }
+
+  std::string mode() const {
+    std::lock_guard lock(queue_mutex_);
+    return mode_;
+  }
+
+  LoopCycle cycle_;
+  mutable std::mutex queue_mutex_;  // guards the queue, the mode name and the parameters
+  std::vector<std::function<void(LoopCycle&)>> queue_;
+  std::string mode_;
+  RuntimeParameters parameters_;
+  std::mutex step_mutex_;  // one cycle at a time, whoever runs it
+  std::jthread thread_;
+};
+
+ControlLoop::ControlLoop(const Config& config, rig::Rig& rig, FrameSink* sink)
+    : impl_(std::make_unique<Impl>(config, rig, sink)) {}
+
+ControlLoop::~ControlLoop() { stop(); }
+
+void ControlLoop::start() {
+  if (impl_->thread_.joinable()) return;
+  impl_->thread_ = std::jthread([this](std::stop_token stop) {
+    while (!stop.stop_requested()) {
+      // A source that is down returns after its timeout; the loop keeps going regardless.
+      if (!impl_->step(0.5)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  });
+}
+
+void ControlLoop::stop() {
+  if (!impl_->thread_.joinable()) return;
+  impl_->thread_.request_stop();
+  impl_->thread_.join();
+}
+
+bool ControlLoop::step(double timeout_s) { return impl_->step(timeout_s); }
+
+LoopStatus ControlLoop::status() const {
+  LoopStatus status = impl_->cycle_.status();
+  status.mode = impl_->mode();  // a mode change shows at once, before the loop applies it
+  return status;
+}
+
+std::vector<DepthSample> ControlLoop::depthHistory() const { return impl_->cycle_.depthHistory(); }
+
+std::vector<std::string> ControlLoop::modes() { return control::controllerModes(); }
+
+CommandResult ControlLoop::setMode(const std::string& mode) {
+  const auto modes = control::controllerModes();
+  if (std::find(modes.begin(), modes.end(), mode) == modes.end()) {
+    return badRequest("unknown mode '" + mode + "'", "valid modes: " + modeList());
+  }
+  {
+    std::lock_guard lock(impl_->queue_mutex_);
+    impl_->mode_ = mode;
+    impl_->parameters_.control.mode = mode;
+  }
+  impl_->enqueue([mode](LoopCycle& cycle) { cycle.setMode(mode); });
+  return CommandResult::ok();
+}
+
+CommandResult ControlLoop::jog(Joint joint, double delta_deg) {
+  if (!std::isfinite(delta_deg)) return badRequest("bad delta_deg", "must be a finite number");
+  const std::string mode = impl_->mode();
+  if (mode != "manual") return conflict(mode, "jog");
+  impl_->enqueue([joint, delta_deg](LoopCycle& cycle) { cycle.jog(joint, delta_deg); });
+  return CommandResult::ok();
+}
+
+CommandResult ControlLoop::recenter() {
+  impl_->enqueue([](LoopCycle& cycle) { cycle.recenter(); });
+  return CommandResult::ok();
+}
+
+CommandResult ControlLoop::lookAt(const cv::Vec3d& point_mm) {
+  if (!finite(point_mm)) return badRequest("bad point", "x, y and z must be finite numbers");
+  if (point_mm[2] <= 0) return badRequest("bad point", "z must be in front of the head (> 0)");
+  const std::string mode = impl_->mode();
+  if (mode != "manual") return conflict(mode, "look at");
+  impl_->enqueue([point_mm](LoopCycle& cycle) { cycle.lookAt(point_mm); });
+  return CommandResult::ok();
+}
+
+CommandResult ControlLoop::lookAtPixel(geometry::Eye eye, cv::Point2d pixel,
+                                       std::optional<double> depth_mm) {
+  if (!std::isfinite(pixel.x) || !std::isfinite(pixel.y)) {
+    return badRequest("bad pixel", "x and y must be finite numbers");
+  }
+  if (!impl_->cycle_.insideImage(pixel)) return badRequest("bad pixel", "outside the image");
+  if (depth_mm && !(std::isfinite(*depth_mm) && *depth_mm > 0)) {
+    return badRequest("bad depth_mm", "must be a positive number of millimetres");
+  }
+  const std::string mode = impl_->mode();
+  if (mode != "manual") return conflict(mode, "look at");
+  impl_->enqueue(
+      [eye, pixel, depth_mm](LoopCycle& cycle) { cycle.lookAtPixel(eye, pixel, depth_mm); });
+  return CommandResult::ok();
+}
+
+CommandResult ControlLoop::fixate() {
+  const std::string mode = impl_->mode();
+  if (mode != "geometric") {
+    return {CommandResult::Code::Conflict, "fixate needs geometric mode",
+            "the head is in " + mode + " mode"};
+  }
+  impl_->enqueue([](LoopCycle& cycle) { cycle.requestFixation(); });
+  return CommandResult::ok();
+}
+
+CommandResult ControlLoop::setRuntimeParameters(const RuntimeParameters& parameters) {
+  if (CommandResult invalid = validateParameters(parameters); !invalid.isOk()) return invalid;
+  try {
+    vision::FaceDetector probe(parameters.detector);  // a cascade that does not load is refused
+  } catch (const std::exception& e) {
+    return badRequest("bad detector.cascade", e.what());
+  }
+  {
+    std::lock_guard lock(impl_->queue_mutex_);
+    impl_->parameters_ = parameters;
+    impl_->mode_ = parameters.control.mode;
+  }
+  impl_->enqueue([parameters](LoopCycle& cycle) {
+    cycle.setParameters(parameters.baseline_mm, parameters.hfov_deg, parameters.control,
+                        parameters.detector);
+  });
+  return CommandResult::ok();
+}
+
+RuntimeParameters ControlLoop::runtimeParameters() const {
+  std::lock_guard lock(impl_->queue_mutex_);
+  return impl_->parameters_;
+}
+
+}  // namespace vergence::loop

@@ -1,0 +1,331 @@
+// One control cycle: settle check, face search, depth, controller, command, status, publish.
+#include "vergence/loop/loop_cycle.hpp"
+
+#include <algorithm>
+#include <numeric>
+
+#include "vergence/control/acquisition.hpp"
+#include "vergence/control/aim.hpp"
+#include "vergence/control/controller_factory.hpp"
+#include "vergence/control/depth_estimator.hpp"
+#include "vergence/control/image_motion.hpp"
+#include "vergence/control/move_planner.hpp"
+#include "vergence/geometry/joint_mapping.hpp"
+#include "vergence/geometry/triangulation.hpp"
+
+namespace vergence::loop {
+
+namespace {
+
+std::optional<FaceBox> toFaceBox(const std::optional<vision::FaceMeasurement>& face) {
+  if (!face) return std::nullopt;
+  return FaceBox{face->box, face->centre, face->tracked, face->detect_ms};
+}
+
+}  // namespace
+
+LoopCycle::LoopCycle(const Config& config, rig::Rig& rig, FrameSink* sink)
+    : config_(config),
+      rig_(rig),
+      sink_(sink),
+      context_(control::ControlContext::fromConfig(config)),
+      controller_(control::makeController(config.control.mode, context_)),
+      finder_(config.detector, config.control.lost_after_frames),
+      settle_(config.servos, config.control.settle_margin_s),
+      width_(rig.cameras().width()),
+      height_(rig.cameras().height()) {
+  if (!controller_) controller_ = control::makeController("manual", context_);
+  // The camera pair decides the image size; the model follows it.
+  context_.camera = config.cameras.left_calibration
+                        ? geometry::CameraModel::fromCalibration(width_, height_,
+                                                                 *config.cameras.left_calibration)
+                        : geometry::CameraModel::fromFov(width_, height_, config.cameras.hfov_deg);
+  controller_->setContext(context_);
+  status_.mode = controller_->name();
+}
+
+bool LoopCycle::insideImage(cv::Point2d p) const {
+  return p.x >= 0 && p.y >= 0 && p.x <= width_ && p.y <= height_;
+}
+
+void LoopCycle::ensureStarted() {
+  if (started_) return;
+  started_ = true;
+  // The head starts from neutral: the model assumes the horns are there already.
+  targets_ = control::neutralPositions(config_.servos);
+  settle_.reset(targets_, rig_.clock().now());
+  rig_.servos().setTargets(targets_);
+  targets_ = rig_.servos().lastTargets();
+}
+
+geometry::HeadAngles LoopCycle::angles() const {
+  return control::anglesOf(config_.servos, targets_);
+}
+
+std::optional<rig::StereoFrame> LoopCycle::waitFrame(double timeout_s) {
+  ensureStarted();
+  return rig_.cameras().next(timeout_s);
+}
+
+void LoopCycle::send(const rig::JointPositions& targets) {
+  for (int i = 0; i < 4; ++i) {
+    if (targets[i] != targets_[i]) ++joints_[i].moves;
+  }
+  rig_.servos().setTargets(targets);
+  // The controller clamps too; what it sent is what the head will do.
+  targets_ = rig_.servos().lastTargets();
+  settle_.commanded(targets_, rig_.clock().now());
+  readings_.clear();
+  converged_ = false;
+}
+
+void LoopCycle::commandAngles(const geometry::HeadAngles& angles) {
+  control::ControlCommand command;
+  command.angles = angles;
+  const control::MovePlan plan = control::planMove(config_.servos, targets_, command);
+  for (int i = 0; i < 4; ++i) {
+    joints_[i].at_limit = plan.at_limit[i];
+    joints_[i].below_deadband = plan.below_deadband[i];
+  }
+  if (!plan.empty()) send(plan.now);
+}
+
+void LoopCycle::setMode(const std::string& mode) {
+  auto controller = control::makeController(mode, context_);
+  if (!controller) return;  // validated by the caller
+  controller_ = std::move(controller);
+  config_.control.mode = mode;
+  pending_return_.reset();
+}
+
+void LoopCycle::jog(Joint joint, double delta_deg) {
+  ensureStarted();
+  geometry::HeadAngles a = angles();
+  switch (joint) {
+    case Joint::Pan: a.pan_deg += delta_deg; break;
+    case Joint::Tilt: a.tilt_deg += delta_deg; break;
+    case Joint::Left: a.left_deg += delta_deg; break;
+    case Joint::Right: a.right_deg += delta_deg; break;
+  }
+  commandAngles(a);
+  last_command_ = "jog";
+}
+
+void LoopCycle::recenter() {
+  ensureStarted();
+  pending_return_.reset();
+  commandAngles({});
+  controller_->reset();
+  finder_.reset();
+  last_command_ = "recenter";
+}
+
+void LoopCycle::lookAt(const cv::Vec3d& point_mm) {
+  ensureStarted();
+  if (auto a = control::aimAt(context_, point_mm, angles(), false)) commandAngles(*a);
+  last_command_ = "look";
+}
+
+void LoopCycle::lookAtPixel(geometry::Eye eye, cv::Point2d pixel, std::optional<double> depth_mm) {
+  ensureStarted();
+  const geometry::HeadAngles now = angles();
+  double depth = 1000.0;  // eyes parallel and nothing measured: a room's distance
+  if (depth_mm) {
+    depth = *depth_mm;
+  } else if (depth_mean_mm_) {
+    depth = *depth_mean_mm_;
+  } else if (auto fixation = geometry::fixationPoint(context_.head, now)) {
+    depth = fixation->depth_mm;
+  }
+  const auto point =
+      context_.head.pointOnRayAtDepth(now, eye, context_.camera.pixelToRay(pixel), depth);
+  if (point) lookAt(*point);
+}
+
+void LoopCycle::requestFixation() { controller_->requestFixation(); }
+
+void LoopCycle::setParameters(double baseline_mm, double hfov_deg, const ControlConfig& control,
+                              const DetectorConfig& detector) {
+  const bool detector_changed = detector.cascade != config_.detector.cascade ||
+                                detector.scale_factor != config_.detector.scale_factor ||
+                                detector.min_neighbors != config_.detector.min_neighbors ||
+                                detector.min_size_px != config_.detector.min_size_px ||
+                                detector.canny_pruning != config_.detector.canny_pruning ||
+                                detector.tracking != config_.detector.tracking ||
+                                control.lost_after_frames != config_.control.lost_after_frames;
+  const std::string old_mode = config_.control.mode;
+  config_.rig.baseline_mm = baseline_mm;
+  config_.cameras.hfov_deg = hfov_deg;
+  config_.control = control;
+  config_.detector = detector;
+  context_.control = control;
+  context_.head = geometry::HeadKinematics(baseline_mm);
+  if (!config_.cameras.left_calibration) {
+    context_.camera = geometry::CameraModel::fromFov(width_, height_, hfov_deg);
+  }
+  settle_.setMargin(control.settle_margin_s);
+  if (control.mode != old_mode) setMode(control.mode);
+  controller_->setContext(context_);
+  if (detector_changed) finder_ = vision::StereoFaceFinder(detector, control.lost_after_frames);
+}
+
+
+void LoopCycle::shiftTracks(const vision::StereoFaces& faces, const geometry::HeadAngles& from,
+                            const geometry::HeadAngles& to) {
+  std::array<cv::Point2d, 2> shifts{};
+  double largest = 0;
+  for (int eye = 0; eye < 2; ++eye) {
+    if (!faces.eyes[eye]) continue;
+    const auto& face = *faces.eyes[eye];
+    double depth = depth_ ? depth_->depth_mm
+                          : context_.camera.fx() * control::Acquisition::kFaceWidthMm /
+                                std::max(1.0, face.box.width);
+    const auto shift = control::imageShift(context_, static_cast<geometry::Eye>(eye),
+                                           face.centre, depth, from, to);
+    if (!shift) continue;
+    shifts[eye] = *shift;
+    largest = std::max(largest, cv::norm(*shift));
+  }
+  // The shift is known to a tenth of itself (depth and servo accuracy), plus a few pixels.
+  finder_.shift(shifts, 3.0 + 0.1 * largest);
+}
+
+void LoopCycle::apply(const control::ControlCommand& command, const vision::StereoFaces& faces) {
+  const control::MovePlan plan = control::planMove(config_.servos, targets_, command);
+  for (int i = 0; i < 4; ++i) {
+    joints_[i].at_limit = plan.at_limit[i];
+    joints_[i].below_deadband = plan.below_deadband[i];
+  }
+  if (plan.empty()) return;
+  const geometry::HeadAngles from = angles();
+  send(plan.now);
+  pending_return_ = plan.then;
+  shiftTracks(faces, from, control::anglesOf(config_.servos, plan.then.value_or(plan.now)));
+  if (command.fixation) ++fixations_;
+  last_command_ = command.reason;
+}
+
+void LoopCycle::measureDepth(const vision::StereoFaces& faces, double time_s) {
+  const auto reading = control::estimateDepth(context_, angles(), faces);
+  if (!reading) return;
+  depth_ = reading;
+  readings_.push_back(reading->depth_mm);
+  if (readings_.size() > kDepthAverage) readings_.erase(readings_.begin());
+  // While the fixation holds, the mean of its readings: the jitter averages out.
+  depth_mean_mm_ = std::accumulate(readings_.begin(), readings_.end(), 0.0) /
+                   static_cast<double>(readings_.size());
+  std::lock_guard lock(status_mutex_);
+  history_.push_back({time_s, *depth_mean_mm_, reading->sigma_mm, reading->seed_depth_mm});
+  while (history_.size() > static_cast<std::size_t>(std::max(1, config_.control.depth_history))) {
+    history_.pop_front();
+  }
+}
+
+void LoopCycle::updateTarget(const vision::StereoFaces& faces) {
+  if (faces.eyes[0] || faces.eyes[1]) {
+    missing_frames_ = 0;
+    had_target_ = true;
+    target_ = "tracking";
+  } else if (++missing_frames_ >= config_.control.lost_after_frames) {
+    target_ = had_target_ ? "lost" : "searching";
+  }
+}
+
+void LoopCycle::process(const rig::StereoFrame& frame) {
+  ++frame_;
+  const double exposure = std::min(frame.left.timestamp_s, frame.right.timestamp_s);
+  if (last_frame_time_ >= 0 && exposure > last_frame_time_) {
+    const double hz = 1.0 / (exposure - last_frame_time_);
+    loop_hz_ = loop_hz_ > 0 ? 0.9 * loop_hz_ + 0.1 * hz : hz;
+  }
+  last_frame_time_ = exposure;
+  // Frames exposed while the horns may still move show the head somewhere it is not
+  // commanded to be: stream them, do not control from them.
+  if (!settle_.settledAt(exposure)) {
+    ++skipped_;
+    publish(frame, exposure, false);
+    return;
+  }
+  if (pending_return_) {
+    const rig::JointPositions back = *pending_return_;
+    pending_return_.reset();
+    send(back);
+    publish(frame, exposure, false);
+    return;
+  }
+  const vision::StereoFaces faces = finder_.find(frame);
+  detect_ms_ = faces.detect_ms;
+  for (int eye = 0; eye < 2; ++eye) faces_[eye] = toFaceBox(faces.eyes[eye]);
+  updateTarget(faces);
+  measureDepth(faces, exposure);
+  converged_ = control::facesOnTarget(faces, context_.camera, config_.control.converge_tolerance_px);
+  control::HeadState head{angles(), rig_.clock().now(), depth_mean_mm_};
+  if (auto command = controller_->update(faces, head)) apply(*command, faces);
+  latency_ms_ = 1000.0 * std::max(0.0, rig_.clock().now() - frame.left.timestamp_s);
+  {
+    std::lock_guard lock(status_mutex_);
+    status_.match_score = faces.match_score;
+  }
+  publish(frame, exposure, true);
+}
+
+void LoopCycle::noFrame() {
+  std::lock_guard lock(status_mutex_);
+  status_.cameras = rig_.cameras().status();
+  status_.servo_controller = rig_.servos().status();
+}
+
+void LoopCycle::publish(const rig::StereoFrame& frame, double, bool processed) {
+  Annotations annotations;
+  annotations.frame = frame_;
+  annotations.faces = faces_;
+  annotations.depth_mm = depth_mean_mm_;
+  if (depth_) annotations.depth_sigma_mm = depth_->sigma_mm;
+  annotations.converged = converged_ && processed;
+  LoopStatus s;
+  s.mode = controller_->name();
+  s.converged = converged_;
+  s.frame = frame_;
+  s.loop_hz = loop_hz_;
+  s.depth_mm = depth_mean_mm_;
+  if (depth_) {
+    s.depth_sigma_mm = depth_->sigma_mm;
+    s.seed_depth_mm = depth_->seed_depth_mm;
+    s.fixation_mm = depth_->point_mm;
+  }
+  for (Joint joint : kAllJoints) {
+    const int i = static_cast<int>(joint);
+    s.servos[i] = joints_[i];
+    s.servos[i].position_qus = targets_[i];
+    s.servos[i].angle_deg = geometry::positionToAngle(config_.servos.joint(joint), targets_[i]);
+  }
+  s.faces = faces_;
+  s.target = target_;
+  s.settling = !processed;
+  s.latency_ms = latency_ms_;
+  s.detect_ms = detect_ms_;
+  s.frames_skipped_settling = skipped_;
+  s.fixations = fixations_;
+  s.last_command = last_command_;
+  s.cameras = rig_.cameras().status();
+  s.frames_dropped = s.cameras.left.dropped + s.cameras.right.dropped;
+  s.servo_controller = rig_.servos().status();
+  {
+    std::lock_guard lock(status_mutex_);
+    s.match_score = status_.match_score;
+    status_ = std::move(s);
+  }
+  if (sink_) sink_->publish(frame, annotations);
+}
+
+LoopStatus LoopCycle::status() const {
+  std::lock_guard lock(status_mutex_);
+  return status_;
+}
+
+std::vector<DepthSample> LoopCycle::depthHistory() const {
+  std::lock_guard lock(status_mutex_);
+  return {history_.begin(), history_.end()};
+}
+
+}  // namespace vergence::loop

@@ -1,0 +1,89 @@
+// The /api/status document: the contract's fields first, then the extensions.
+#include "vergence/loop/loop_status.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "vergence/config/config.hpp"
+
+namespace vergence::loop {
+
+namespace {
+
+template <typename T>
+nlohmann::json orNull(const std::optional<T>& value) {
+  return value ? nlohmann::json(*value) : nlohmann::json(nullptr);
+}
+
+nlohmann::json faceJson(const std::optional<FaceBox>& face) {
+  if (!face) return nullptr;
+  return {{"x", face->box.x},           {"y", face->box.y},
+          {"w", face->box.width},       {"h", face->box.height},
+          {"cx", face->centre.x},       {"cy", face->centre.y},
+          {"tracked", face->tracked},   {"detect_ms", face->detect_ms}};
+}
+
+nlohmann::json cameraJson(const rig::CameraState& c) {
+  return {{"source", c.source}, {"ok", c.ok},         {"error", c.error},
+          {"fps", c.fps},       {"frames", c.frames}, {"dropped", c.dropped},
+          {"reopen_attempts", c.reopen_attempts}};
+}
+
+}  // namespace
+
+nlohmann::json toJson(const LoopStatus& s) {
+  nlohmann::json servos = nlohmann::json::object();
+  for (Joint joint : kAllJoints) {
+    const JointStatus& j = s.servos[static_cast<int>(joint)];
+    servos[jointName(joint)] = {{"position_qus", j.position_qus}, {"angle_deg", j.angle_deg},
+                                {"at_limit", j.at_limit},         {"below_deadband", j.below_deadband},
+                                {"moves", j.moves}};
+  }
+  nlohmann::json fixation = nullptr;
+  if (s.fixation_mm) {
+    fixation = {{"x", (*s.fixation_mm)[0]}, {"y", (*s.fixation_mm)[1]}, {"z", (*s.fixation_mm)[2]}};
+  }
+  const rig::ServoControllerStatus& sc = s.servo_controller;
+  return {
+      {"mode", s.mode},
+      {"converged", s.converged},
+      {"frame", s.frame},
+      {"loop_hz", s.loop_hz},
+      {"depth_mm", orNull(s.depth_mm)},
+      {"fixation_mm", fixation},
+      {"servos", servos},
+      {"faces", {{"left", faceJson(s.faces[0])}, {"right", faceJson(s.faces[1])}}},
+      {"depth_sigma_mm", orNull(s.depth_sigma_mm)},
+      {"seed_depth_mm", orNull(s.seed_depth_mm)},
+      {"target", s.target},
+      {"settling", s.settling},
+      {"latency_ms", s.latency_ms},
+      {"detect_ms", s.detect_ms},
+      {"frames_skipped_settling", s.frames_skipped_settling},
+      {"frames_dropped", s.frames_dropped},
+      {"fixations", s.fixations},
+      {"last_command", s.last_command},
+      {"match_score", orNull(s.match_score)},
+      {"cameras",
+       {{"left", cameraJson(s.cameras.left)},
+        {"right", cameraJson(s.cameras.right)},
+        {"skew_ms", 1000.0 * s.cameras.last_skew_s},
+        {"simulated", s.cameras.simulated}}},
+      {"servo_controller",
+       {{"device", sc.device},
+        {"connected", sc.connected},
+        {"dry_run", sc.dry_run},
+        {"error", sc.error},
+        {"commands_sent", sc.commands_sent},
+        {"error_bits", sc.error_bits},
+        {"reconnects", sc.reconnects}}},
+  };
+}
+
+nlohmann::json toJson(const DepthSample& sample) {
+  return {{"time_s", sample.time_s},
+          {"depth_mm", sample.depth_mm},
+          {"sigma_mm", sample.sigma_mm},
+          {"seed_depth_mm", orNull(sample.seed_depth_mm)}};
+}
+
+}  // namespace vergence::loop

@@ -1,0 +1,88 @@
+// One eye's face track: Kalman-predicted search window, full-frame fallback.
+#include "vergence/vision/face_tracker.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace vergence::vision {
+
+namespace {
+double elapsedMs(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
+      .count();
+}
+}  // namespace
+
+FaceTracker::FaceTracker(const DetectorConfig& config, int lost_after_frames)
+    : detector_(config), lost_after_frames_(std::max(1, lost_after_frames)) {}
+
+std::optional<FacePrediction> FaceTracker::prediction() const {
+  if (!kalman_.initialised()) return std::nullopt;
+  return FacePrediction{kalman_.centre(), kalman_.size(), kalman_.centreSigma(),
+                        kalman_.sizeSigma()};
+}
+
+cv::Rect FaceTracker::windowFor(const FacePrediction& p, cv::Size frame) {
+  // The whole face must fit: half its largest plausible size plus three sigmas of position,
+  // and a margin for the detector's box jitter.
+  const double half_face = 0.5 * (p.size + 3 * p.size_sigma) * 1.2;
+  const double hx = half_face + 3 * p.centre_sigma.x + 6;
+  const double hy = half_face + 3 * p.centre_sigma.y + 6;
+  const cv::Rect window(static_cast<int>(std::floor(p.centre.x - hx)),
+                        static_cast<int>(std::floor(p.centre.y - hy)),
+                        static_cast<int>(std::ceil(2 * hx)), static_cast<int>(std::ceil(2 * hy)));
+  return window & cv::Rect(0, 0, frame.width, frame.height);
+}
+
+std::pair<int, int> FaceTracker::sizeRangeFor(const FacePrediction& p) {
+  // Matching scales only: a scale step of the detector (10 %) either side at least.
+  const double spread = 3 * p.size_sigma;
+  const int low = static_cast<int>(std::floor(std::max(1.0, (p.size - spread) / 1.25)));
+  const int high = static_cast<int>(std::ceil((p.size + spread) * 1.25));
+  return {low, high};
+}
+
+EyeSearch FaceTracker::search(const cv::Mat& gray, double time_s) {
+  EyeSearch result;
+  const auto start = std::chrono::steady_clock::now();
+  time_s_ = time_s;
+  kalman_.predictTo(time_s);
+  if (auto p = prediction(); p && detector_.config().tracking) {
+    const cv::Rect window = windowFor(*p, gray.size());
+    const auto [low, high] = sizeRangeFor(*p);
+    result.window = window;
+    result.candidates = detector_.detectInWindow(gray, window, low, high);
+    result.tracked = !result.candidates.empty();
+  }
+  if (result.candidates.empty()) result.candidates = detector_.detectFull(gray);
+  result.detect_ms = elapsedMs(start);
+  return result;
+}
+
+void FaceTracker::accept(const std::optional<cv::Rect2d>& box) {
+  if (!box) {
+    if (++misses_ >= lost_after_frames_) reset();
+    return;
+  }
+  misses_ = 0;
+  const cv::Point2d centre(box->x + box->width / 2, box->y + box->height / 2);
+  const double size = 0.5 * (box->width + box->height);
+  const bool jumped = kalman_.initialised() && cv::norm(centre - kalman_.centre()) >
+                                                   4 * cv::norm(kalman_.centreSigma()) + size;
+  // A face far from the prediction is a new track (the target jumped), not a fast one.
+  if (!kalman_.initialised() || jumped) {
+    kalman_.initialise(centre, size, time_s_);
+  } else {
+    kalman_.correct(centre, size);
+  }
+}
+
+void FaceTracker::shift(cv::Point2d delta_px, double sigma_px) { kalman_.shift(delta_px, sigma_px); }
+
+void FaceTracker::reset() {
+  kalman_ = FaceKalman();
+  misses_ = 0;
+}
+
+}  // namespace vergence::vision

@@ -1,0 +1,79 @@
+// Both eyes' face search, stereo choice and sub-pixel refinement for one stereo frame.
+#include "vergence/vision/stereo_face_finder.hpp"
+
+#include <chrono>
+#include <future>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vergence::vision {
+
+namespace {
+
+void toGray(const cv::Mat& image, cv::Mat& gray) {
+  if (image.channels() == 1) {
+    gray = image;
+  } else {
+    cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  }
+}
+
+cv::Point2d centreOf(const cv::Rect2d& box) {
+  return {box.x + box.width / 2, box.y + box.height / 2};
+}
+
+}  // namespace
+
+StereoFaceFinder::StereoFaceFinder(const DetectorConfig& config, int lost_after_frames)
+    : trackers_{FaceTracker(config, lost_after_frames), FaceTracker(config, lost_after_frames)} {}
+
+StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
+  const auto start = std::chrono::steady_clock::now();
+  // The right eye on a second thread while this one does the left: each tracker owns its
+  // own cascade, so nothing is shared between them.
+  auto right = std::async(std::launch::async, [&] {
+    toGray(frame.right.image, gray_[1]);
+    return trackers_[1].search(gray_[1], frame.right.timestamp_s);
+  });
+  toGray(frame.left.image, gray_[0]);
+  const EyeSearch left_search = trackers_[0].search(gray_[0], frame.left.timestamp_s);
+  const EyeSearch right_search = right.get();
+  const std::array<const EyeSearch*, 2> searches{&left_search, &right_search};
+
+  const StereoChoice choice = chooseStereoFaces(
+      {left_search.candidates, right_search.candidates},
+      {trackers_[0].prediction(), trackers_[1].prediction()});
+  StereoFaces faces;
+  for (int eye = 0; eye < 2; ++eye) {
+    faces.candidates[eye] = searches[eye]->candidates.size();
+    if (!choice[eye]) continue;
+    const Detection& d = searches[eye]->candidates[*choice[eye]];
+    const cv::Rect2d box(d.box);
+    faces.eyes[eye] = FaceMeasurement{box, centreOf(box), searches[eye]->tracked,
+                                      searches[eye]->detect_ms, d.neighbours};
+  }
+  if (faces.both()) {
+    auto match = matchFacePatch(gray_[0], faces.eyes[0]->box, gray_[1], faces.eyes[1]->centre);
+    if (match) {
+      faces.eyes[1]->centre = faces.eyes[0]->centre + match->offset;
+      faces.match_score = match->score;
+    }
+  }
+  for (int eye = 0; eye < 2; ++eye) {
+    trackers_[eye].accept(faces.eyes[eye] ? std::optional<cv::Rect2d>(faces.eyes[eye]->box)
+                                          : std::nullopt);
+  }
+  faces.detect_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return faces;
+}
+
+void StereoFaceFinder::shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px) {
+  for (int eye = 0; eye < 2; ++eye) trackers_[eye].shift(delta_px[eye], sigma_px);
+}
+
+void StereoFaceFinder::reset() {
+  for (auto& tracker : trackers_) tracker.reset();
+}
+
+}  // namespace vergence::vision

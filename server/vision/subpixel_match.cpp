@@ -1,0 +1,62 @@
+// Sub-pixel stereo correspondence of a face patch by normalised cross-correlation.
+#include "vergence/vision/subpixel_match.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vergence::vision {
+
+double parabolicPeakOffset(double a, double b, double c) {
+  const double denominator = a - 2 * b + c;
+  if (denominator >= 0) return 0;  // not a maximum: no refinement
+  return std::clamp(0.5 * (a - c) / denominator, -0.5, 0.5);
+}
+
+std::optional<PatchMatch> matchFacePatch(const cv::Mat& left_gray, const cv::Rect2d& left_box,
+                                         const cv::Mat& right_gray, cv::Point2d right_guess,
+                                         const PatchMatchParams& params) {
+  const double size = 0.5 * (left_box.width + left_box.height);
+  const int patch = std::max(8, static_cast<int>(std::lround(size * params.patch_fraction)));
+  const cv::Point2d left_centre(left_box.x + left_box.width / 2, left_box.y + left_box.height / 2);
+  const cv::Rect tmpl_rect(static_cast<int>(std::lround(left_centre.x - patch / 2.0)),
+                           static_cast<int>(std::lround(left_centre.y - patch / 2.0)), patch, patch);
+  if ((tmpl_rect & cv::Rect(0, 0, left_gray.cols, left_gray.rows)) != tmpl_rect) return std::nullopt;
+  const int radius = std::max(params.min_search_px,
+                              static_cast<int>(std::lround(size * params.search_fraction)));
+  // Where the template's top-left would be if the guess were exact.
+  const cv::Point2d guess_tl = right_guess - (left_centre - cv::Point2d(tmpl_rect.tl()));
+  const cv::Rect search_rect(static_cast<int>(std::lround(guess_tl.x)) - radius,
+                             static_cast<int>(std::lround(guess_tl.y)) - radius, patch + 2 * radius,
+                             patch + 2 * radius);
+  if ((search_rect & cv::Rect(0, 0, right_gray.cols, right_gray.rows)) != search_rect) {
+    return std::nullopt;
+  }
+  // Big faces are matched at a reduced scale: the same sub-pixel peak, a fraction of the cost.
+  const double scale = std::min(1.0, static_cast<double>(params.max_patch_px) / patch);
+  cv::Mat tmpl = left_gray(tmpl_rect), search = right_gray(search_rect);
+  if (scale < 1.0) {
+    cv::resize(tmpl, tmpl, cv::Size(), scale, scale, cv::INTER_AREA);
+    cv::resize(search, search, cv::Size(), scale, scale, cv::INTER_AREA);
+  }
+  if (search.cols <= tmpl.cols || search.rows <= tmpl.rows) return std::nullopt;
+  cv::Mat response;
+  cv::matchTemplate(search, tmpl, response, cv::TM_CCOEFF_NORMED);
+  double peak = 0;
+  cv::Point at;
+  cv::minMaxLoc(response, nullptr, &peak, nullptr, &at);
+  if (peak < params.min_score) return std::nullopt;
+  // A peak on the border may be the slope of one outside the search: not trusted.
+  if (at.x <= 0 || at.y <= 0 || at.x >= response.cols - 1 || at.y >= response.rows - 1) {
+    return std::nullopt;
+  }
+  const auto r = [&](int x, int y) { return static_cast<double>(response.at<float>(y, x)); };
+  const double dx = parabolicPeakOffset(r(at.x - 1, at.y), r(at.x, at.y), r(at.x + 1, at.y));
+  const double dy = parabolicPeakOffset(r(at.x, at.y - 1), r(at.x, at.y), r(at.x, at.y + 1));
+  const cv::Point2d matched_tl =
+      cv::Point2d(search_rect.tl()) + cv::Point2d(at.x + dx, at.y + dy) / scale;
+  return PatchMatch{matched_tl - cv::Point2d(tmpl_rect.tl()), peak};
+}
+
+}  // namespace vergence::vision
