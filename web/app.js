@@ -1,0 +1,420 @@
+// The dashboard's behaviour: live status over Server-Sent Events, commands over the JSON API.
+'use strict';
+
+const $ = (id) => document.getElementById(id);
+const JOINTS = ['pan', 'tilt', 'left', 'right'];
+// Gaze as the keyboard lies (contract signs): pan + and tilt + are right and up; left + turns
+// the left eye inward (gaze right); right + turns the right eye inward (gaze left).
+const GAZE_SIGN = {
+  pan: { back: -1, fwd: +1, labels: ['◀', '▶'], titles: ['gaze left', 'gaze right'] },
+  tilt: { back: -1, fwd: +1, labels: ['▼', '▲'], titles: ['gaze down', 'gaze up'] },
+  left: { back: -1, fwd: +1, labels: ['◀', '▶'], titles: ['gaze left', 'gaze right'] },
+  right: { back: +1, fwd: -1, labels: ['◀', '▶'], titles: ['gaze left', 'gaze right'] },
+};
+const KEYS = {
+  q: ['left', 'back'], w: ['left', 'fwd'],
+  a: ['right', 'back'], s: ['right', 'fwd'],
+  '4': ['pan', 'back'], '6': ['pan', 'fwd'],
+  '8': ['tilt', 'fwd'], '2': ['tilt', 'back'],
+};
+const PLOT_WINDOW_S = 60;
+
+const state = {
+  config: null,
+  status: null,
+  sim: null,
+  samples: [],
+  lastSampleAt: 0,
+  events: null,
+  connected: false,
+  everConnected: false,
+  simDragging: false,
+};
+
+async function api(method, path, body) {
+  const init = { method, headers: {} };
+  if (body !== undefined) {
+    init.headers['Content-Type'] = 'application/json';
+    init.body = JSON.stringify(body);
+  }
+  const res = await fetch(path, init);
+  const text = await res.text();
+  let data = null;
+  try { data = text ? JSON.parse(text) : null; } catch (e) { data = null; }
+  if (!res.ok) {
+    const err = new Error(data && data.detail ? data.detail : `${method} ${path}: ${res.status}`);
+    err.status = res.status;
+    throw err;
+  }
+  return data;
+}
+
+function say(text) {
+  $('message').textContent = text || '';
+  if (text) {
+    clearTimeout(say.timer);
+    say.timer = setTimeout(() => { $('message').textContent = ''; }, 4000);
+  }
+}
+
+function jointConfig(name) {
+  return state.config && state.config.servos.joints[name];
+}
+
+function stepQus() {
+  const v = Number($('step-qus').value);
+  return Number.isFinite(v) && v > 0 ? v : 16;
+}
+
+// ---- commands ----
+
+async function run(promise) {
+  try {
+    const status = await promise;
+    if (status && status.mode) applyStatus(status);
+  } catch (e) {
+    say(e.status === 409 ? `${e.message} — switch to manual to move by hand` : e.message);
+  }
+}
+
+function jog(joint, direction) {
+  const cfg = jointConfig(joint);
+  const qpd = cfg ? cfg.qus_per_degree : 44.8;
+  const delta = GAZE_SIGN[joint][direction] * stepQus() / qpd;
+  run(api('POST', '/api/jog', { joint, delta_deg: delta }));
+}
+
+function jogToLimit(joint, direction) {
+  const cfg = jointConfig(joint);
+  const range = cfg ? (cfg.max_qus - cfg.min_qus) / cfg.qus_per_degree : 90;
+  run(api('POST', '/api/jog', { joint, delta_deg: GAZE_SIGN[joint][direction] * range }));
+}
+
+function setMode(mode) { run(api('PUT', '/api/mode', { mode })); }
+function recenter() { run(api('POST', '/api/recenter')); }
+function fixate() { run(api('POST', '/api/fixate')); }
+
+function lookAtClick(eye, event) {
+  const img = event.currentTarget;
+  const rect = img.getBoundingClientRect();
+  const w = state.config ? state.config.cameras.width : img.naturalWidth;
+  const h = state.config ? state.config.cameras.height : img.naturalHeight;
+  // object-fit: contain leaves bars; map the click into the drawn image only.
+  const scale = Math.min(rect.width / w, rect.height / h);
+  const ox = (rect.width - w * scale) / 2;
+  const oy = (rect.height - h * scale) / 2;
+  const x = (event.clientX - rect.left - ox) / scale;
+  const y = (event.clientY - rect.top - oy) / scale;
+  if (x < 0 || y < 0 || x > w || y > h) return;
+  run(api('POST', '/api/look', { eye, pixel: { x, y } }));
+}
+
+// ---- building the page ----
+
+function buildModes(modes) {
+  const box = $('modes');
+  if (box.dataset.modes === modes.join(',')) return;
+  box.dataset.modes = modes.join(',');
+  box.innerHTML = '';
+  for (const mode of modes) {
+    const b = document.createElement('button');
+    b.textContent = mode;
+    b.dataset.mode = mode;
+    b.addEventListener('click', () => setMode(mode));
+    box.appendChild(b);
+  }
+}
+
+function buildJoints() {
+  const box = $('joints');
+  box.innerHTML = '';
+  for (const joint of JOINTS) {
+    const g = GAZE_SIGN[joint];
+    const row = document.createElement('div');
+    row.className = 'joint';
+    row.id = `joint-${joint}`;
+    row.innerHTML = `
+      <span class="name">${joint}</span>
+      <button class="jog" data-joint="${joint}" data-dir="back" title="${g.titles[0]}">${g.labels[0]}</button>
+      <div class="reading"><span class="angle" id="angle-${joint}">–</span>
+        <span class="qus" id="qus-${joint}"></span><div class="bar"><b></b><i id="bar-${joint}"></i></div></div>
+      <button class="jog" data-joint="${joint}" data-dir="fwd" title="${g.titles[1]}">${g.labels[1]}</button>`;
+    box.appendChild(row);
+  }
+  box.querySelectorAll('.jog').forEach((b) =>
+    b.addEventListener('click', () => jog(b.dataset.joint, b.dataset.dir)));
+}
+
+function updateStepLabel() {
+  const cfg = jointConfig('pan');
+  const qpd = cfg ? cfg.qus_per_degree : 44.8;
+  $('step-deg').textContent = `≈ ${(stepQus() / qpd).toFixed(2)}°`;
+}
+
+// ---- status ----
+
+function fmt(v, digits = 0) {
+  return v === null || v === undefined || !Number.isFinite(v) ? '–' : v.toFixed(digits);
+}
+
+function faceText(face) {
+  return face ? `face ${Math.round(face.w)}×${Math.round(face.h)} @ ${Math.round(face.cx ?? face.x)},${Math.round(face.cy ?? face.y)}` : 'no face';
+}
+
+function applyStatus(s) {
+  state.status = s;
+  buildModes(s.modes || [s.mode]);
+  document.querySelectorAll('#modes button').forEach((b) => b.classList.toggle('active', b.dataset.mode === s.mode));
+  const manual = s.mode === 'manual';
+  document.querySelectorAll('.jog').forEach((b) => {
+    b.disabled = !manual;
+    b.title = manual ? GAZE_SIGN[b.dataset.joint].titles[b.dataset.dir === 'back' ? 0 : 1] : 'manual mode only';
+  });
+  $('loop-hz').textContent = fmt(s.loop_hz, 1);
+  $('frame').textContent = s.frame;
+  const conv = $('converged');
+  conv.textContent = s.converged ? 'converged' : (s.settling ? 'settling' : 'not converged');
+  conv.className = 'pill ' + (s.converged ? 'good' : 'warn');
+  const tgt = $('target-state');
+  tgt.textContent = s.target || '–';
+  tgt.className = 'pill ' + (s.target === 'tracking' ? 'good' : s.target === 'lost' ? 'bad' : '');
+
+  $('depth-value').textContent = fmt(s.depth_mm);
+  $('depth-sigma').textContent = fmt(s.depth_sigma_mm, 1);
+  $('depth-seed').textContent = s.seed_depth_mm != null ? `seed ${fmt(s.seed_depth_mm)} mm` : '';
+  const f = s.fixation_mm;
+  $('fixation').textContent = f ? `fixation x ${fmt(f.x)}  y ${fmt(f.y)}  z ${fmt(f.z)} mm` : 'fixation –';
+
+  for (const eye of ['left', 'right']) {
+    const el = $(`${eye}-face`);
+    const face = s.faces ? s.faces[eye] : null;
+    el.textContent = faceText(face);
+    el.classList.toggle('found', !!face);
+  }
+  for (const joint of JOINTS) {
+    const j = s.servos[joint];
+    $(`angle-${joint}`).textContent = `${j.angle_deg >= 0 ? '+' : ''}${j.angle_deg.toFixed(2)}°`;
+    $(`qus-${joint}`).textContent = ` ${j.position_qus} qus`;
+    $(`joint-${joint}`).classList.toggle('limit', !!j.at_limit);
+    const cfg = jointConfig(joint);
+    if (cfg) {
+      const p = (j.position_qus - cfg.min_qus) / (cfg.max_qus - cfg.min_qus);
+      $(`bar-${joint}`).style.left = `calc(${Math.max(0, Math.min(1, p)) * 100}% - 1px)`;
+    }
+  }
+  addSample(s);
+  updateSimCompare();
+}
+
+function addSample(s) {
+  const now = performance.now() / 1000;
+  if (now - state.lastSampleAt < 0.1) return;
+  state.lastSampleAt = now;
+  state.samples.push({
+    t: now, depth: s.depth_mm, sigma: s.depth_sigma_mm, seed: s.seed_depth_mm,
+    truth: state.sim ? state.sim.true_depth_mm : null,
+  });
+  while (state.samples.length && state.samples[0].t < now - PLOT_WINDOW_S) state.samples.shift();
+  schedulePlot();
+}
+
+// ---- depth plot ----
+
+function schedulePlot() {
+  if (schedulePlot.pending) return;
+  schedulePlot.pending = true;
+  requestAnimationFrame(() => { schedulePlot.pending = false; drawPlot(); });
+}
+
+function drawPlot() {
+  const canvas = $('depth-plot');
+  const dpr = window.devicePixelRatio || 1;
+  const width = canvas.clientWidth, height = canvas.clientHeight;
+  if (canvas.width !== Math.round(width * dpr)) { canvas.width = Math.round(width * dpr); canvas.height = Math.round(height * dpr); }
+  const ctx = canvas.getContext('2d');
+  ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+  ctx.clearRect(0, 0, width, height);
+  const pad = { l: 52, r: 10, t: 8, b: 22 };
+  const now = performance.now() / 1000;
+  const values = [];
+  for (const s of state.samples) {
+    for (const v of [s.depth != null && s.sigma != null ? s.depth + s.sigma : s.depth,
+      s.depth != null && s.sigma != null ? s.depth - s.sigma : null, s.seed, s.truth]) {
+      if (v != null && Number.isFinite(v)) values.push(v);
+    }
+  }
+  let lo = values.length ? Math.min(...values) : 0, hi = values.length ? Math.max(...values) : 1000;
+  if (hi - lo < 50) { const mid = (hi + lo) / 2; lo = mid - 25; hi = mid + 25; }
+  const margin = (hi - lo) * 0.08; lo -= margin; hi += margin;
+  const X = (t) => pad.l + (1 - (now - t) / PLOT_WINDOW_S) * (width - pad.l - pad.r);
+  const Y = (v) => pad.t + (1 - (v - lo) / (hi - lo)) * (height - pad.t - pad.b);
+
+  ctx.strokeStyle = '#2a313b'; ctx.fillStyle = '#8b95a3'; ctx.lineWidth = 1;
+  ctx.font = '11px "DejaVu Sans", sans-serif'; ctx.textAlign = 'right'; ctx.textBaseline = 'middle';
+  const step = niceStep((hi - lo) / 4);
+  for (let v = Math.ceil(lo / step) * step; v <= hi; v += step) {
+    ctx.beginPath(); ctx.moveTo(pad.l, Y(v)); ctx.lineTo(width - pad.r, Y(v)); ctx.stroke();
+    ctx.fillText(`${Math.round(v)}`, pad.l - 6, Y(v));
+  }
+  ctx.textAlign = 'center'; ctx.textBaseline = 'top';
+  for (let s = 0; s <= PLOT_WINDOW_S; s += 10) ctx.fillText(s ? `-${s}s` : 'now', X(now - s), height - pad.b + 6);
+
+  const band = state.samples.filter((s) => s.depth != null && s.sigma != null);
+  if (band.length > 1) {
+    ctx.fillStyle = 'rgba(79,179,255,0.18)'; ctx.beginPath();
+    band.forEach((s, i) => (i ? ctx.lineTo : ctx.moveTo).call(ctx, X(s.t), Y(s.depth + s.sigma)));
+    for (let i = band.length - 1; i >= 0; --i) ctx.lineTo(X(band[i].t), Y(band[i].depth - band[i].sigma));
+    ctx.closePath(); ctx.fill();
+  }
+  line(ctx, 'truth', '#c58cff', X, Y, [5, 4]);
+  line(ctx, 'seed', '#f2b233', X, Y, [2, 3]);
+  line(ctx, 'depth', '#4fb3ff', X, Y, []);
+}
+
+function line(ctx, key, colour, X, Y, dash) {
+  ctx.strokeStyle = colour; ctx.lineWidth = 2; ctx.setLineDash(dash); ctx.beginPath();
+  let drawing = false;
+  for (const s of state.samples) {
+    const v = s[key];
+    if (v == null || !Number.isFinite(v)) { drawing = false; continue; }
+    if (drawing) ctx.lineTo(X(s.t), Y(v)); else ctx.moveTo(X(s.t), Y(v));
+    drawing = true;
+  }
+  ctx.stroke(); ctx.setLineDash([]);
+}
+
+function niceStep(raw) {
+  const p = Math.pow(10, Math.floor(Math.log10(Math.max(raw, 1e-6))));
+  for (const m of [1, 2, 5, 10]) if (m * p >= raw) return m * p;
+  return 10 * p;
+}
+
+// ---- simulation panel ----
+
+async function pollSim() {
+  try {
+    state.sim = await api('GET', '/api/sim');
+    $('sim-panel').classList.remove('hidden');
+    $('sim-compare').classList.remove('hidden');
+    $('sim-motion').textContent = state.sim.motion;
+    if (!state.simDragging) {
+      for (const axis of ['x', 'y', 'z']) {
+        $(`sim-${axis}`).value = Math.round(state.sim.target_mm[axis]);
+        $(`sim-${axis}-out`).textContent = `${Math.round(state.sim.target_mm[axis])} mm`;
+      }
+    }
+    updateSimCompare();
+    setTimeout(pollSim, 250);
+  } catch (e) {
+    // 404: real hardware, no panel. Anything else: the server is away; try again later.
+    if (e.status === 404) { $('sim-panel').classList.add('hidden'); $('sim-compare').classList.add('hidden'); return; }
+    setTimeout(pollSim, 2000);
+  }
+}
+
+function updateSimCompare() {
+  if (!state.sim) return;
+  $('sim-true').textContent = fmt(state.sim.true_depth_mm);
+  const d = state.status ? state.status.depth_mm : null;
+  $('sim-error').textContent = d != null ? `${d - state.sim.true_depth_mm >= 0 ? '+' : ''}${fmt(d - state.sim.true_depth_mm, 1)}` : '–';
+}
+
+function placeTarget() {
+  const position_mm = { x: Number($('sim-x').value), y: Number($('sim-y').value), z: Number($('sim-z').value) };
+  for (const axis of ['x', 'y', 'z']) $(`sim-${axis}-out`).textContent = `${position_mm[axis]} mm`;
+  clearTimeout(placeTarget.timer);
+  placeTarget.timer = setTimeout(() => api('PUT', '/api/sim/target', { position_mm }).catch((e) => say(e.message)), 60);
+}
+
+// ---- connection: SSE with reconnect, streams reloaded when the server comes back ----
+
+function setConnected(up) {
+  state.connected = up;
+  const el = $('connection');
+  el.textContent = up ? 'connected' : 'reconnecting…';
+  el.className = 'pill conn ' + (up ? 'up' : 'down');
+}
+
+function loadViews() {
+  const bust = Date.now();
+  for (const eye of ['left', 'right']) {
+    $(`view-${eye}`).src = `/stream/${eye}.mjpg?overlay=1&width=640&quality=75&t=${bust}`;
+  }
+}
+
+function connectEvents() {
+  if (state.events) state.events.close();
+  const es = new EventSource('/api/events');
+  state.events = es;
+  es.addEventListener('open', async () => {
+    const wasDown = !state.connected;
+    setConnected(true);
+    if (wasDown) {
+      // A restarted server may have a new configuration; the old streams died with it.
+      try { state.config = await api('GET', '/api/config'); updateStepLabel(); } catch (e) { /* next status will do */ }
+      loadViews();
+      if (!state.sim) pollSim();
+    }
+    state.everConnected = true;
+  });
+  es.addEventListener('status', (ev) => applyStatus(JSON.parse(ev.data)));
+  es.addEventListener('error', () => {
+    setConnected(false);
+    // CLOSED means the browser gave up (e.g. a 503); start a fresh one after a pause.
+    if (es.readyState === EventSource.CLOSED) setTimeout(connectEvents, 2000);
+  });
+}
+
+function onKey(ev) {
+  if (ev.target instanceof HTMLInputElement || ev.target instanceof HTMLSelectElement) return;
+  if (ev.ctrlKey || ev.metaKey || ev.altKey) return;
+  const key = ev.key;
+  if (KEYS[key]) { jog(...KEYS[key]); }
+  else if (key === ',') { jogToLimit('left', 'back'); }
+  else if (key === '.') { jogToLimit('left', 'fwd'); }
+  else if (key === 'r') { recenter(); }
+  else if (key === ' ') { fixate(); }
+  else return;
+  ev.preventDefault();
+}
+
+async function loadHistory() {
+  try {
+    const h = await api('GET', '/api/depth');
+    const samples = h.samples || [];
+    if (!samples.length) return;
+    const now = performance.now() / 1000, last = samples[samples.length - 1].time_s;
+    state.samples = samples.filter((s) => last - s.time_s <= PLOT_WINDOW_S).map((s) => ({
+      t: now - (last - s.time_s), depth: s.depth_mm, sigma: s.sigma_mm, seed: s.seed_depth_mm, truth: null,
+    }));
+    schedulePlot();
+  } catch (e) { /* the live samples fill the plot anyway */ }
+}
+
+function main() {
+  buildJoints();
+  $('recenter').addEventListener('click', recenter);
+  $('fixate').addEventListener('click', fixate);
+  $('step-qus').addEventListener('input', updateStepLabel);
+  for (const eye of ['left', 'right']) {
+    const img = $(`view-${eye}`);
+    img.addEventListener('click', (ev) => lookAtClick(eye, ev));
+    img.addEventListener('error', () => setTimeout(() => { if (state.connected) loadViews(); }, 1000));
+  }
+  for (const axis of ['x', 'y', 'z']) {
+    const input = $(`sim-${axis}`);
+    input.addEventListener('input', () => { state.simDragging = true; placeTarget(); });
+    input.addEventListener('change', () => { state.simDragging = false; });
+  }
+  $('sim-apply').addEventListener('click', () =>
+    api('PUT', '/api/sim/target', { motion: $('sim-motion-select').value }).catch((e) => say(e.message)));
+  document.addEventListener('keydown', onKey);
+  window.addEventListener('resize', schedulePlot);
+  updateStepLabel();
+  setConnected(false);
+  loadHistory();
+  connectEvents();
+  setInterval(schedulePlot, 500);  // the time axis moves even when nothing new comes
+}
+
+main();
