@@ -1,0 +1,48 @@
+// Renders one eye's view of the room and the face from the physical joint angles: each plane
+// is mapped into the frame by its exact homography (cv::warpPerspective into the plane's
+// bounding box), planes crossing the camera's near plane are clipped, distant ones mip-mapped.
+#pragma once
+
+#include <array>
+#include <optional>
+
+#include <opencv2/core.hpp>
+
+#include "vergence/geometry/camera_model.hpp"
+#include "vergence/geometry/head_kinematics.hpp"
+#include "vergence/sim/face_billboard.hpp"
+#include "vergence/sim/scene.hpp"
+
+namespace vergence::sim {
+
+class SceneRenderer {
+ public:
+  // `eyes`: the true intrinsics of the left and right camera (the error profile's FoV).
+  SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
+                std::array<geometry::CameraModel, 2> eyes);
+
+  // BGR 8 bit at the eye's size, before any sensor effects (noise, blur).
+  cv::Mat render(const geometry::HeadAngles& physical, geometry::Eye eye,
+                 const cv::Vec3d& target_mm) const;
+  // Where this renderer puts a point of the base frame (pixel edges, as CameraModel).
+  std::optional<cv::Point2d> project(const geometry::HeadAngles& physical, geometry::Eye eye,
+                                     const cv::Vec3d& point_mm) const;
+
+  // Draws one plane over `image` as seen from `eye_pose` through `camera`.
+  static void drawPlane(cv::Mat& image, const TexturedPlane& plane, const geometry::Pose& eye_pose,
+                        const geometry::CameraModel& camera);
+
+  const geometry::CameraModel& camera(geometry::Eye eye) const {
+    return eyes_[static_cast<int>(eye)];
+  }
+  const geometry::HeadKinematics& head() const { return head_; }
+  const FaceBillboard& face() const { return face_; }
+
+ private:
+  Scene scene_;
+  FaceBillboard face_;
+  geometry::HeadKinematics head_;
+  std::array<geometry::CameraModel, 2> eyes_;
+};
+
+}  // namespace vergence::sim

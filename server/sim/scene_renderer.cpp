@@ -1,0 +1,133 @@
+// Plane-by-plane rendering with exact homographies; painter's order (room, furniture, face).
+#include "vergence/sim/scene_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+namespace vergence::sim {
+
+namespace {
+
+constexpr double kNearMm = 10.0;  // closer than this to an eye is clipped away
+
+// Sutherland-Hodgman against z >= near: what of the polygon lies in front of the camera.
+std::vector<cv::Vec3d> clipToFront(const std::array<cv::Vec3d, 4>& corners) {
+  std::vector<cv::Vec3d> out;
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const cv::Vec3d& a = corners[i];
+    const cv::Vec3d& b = corners[(i + 1) % corners.size()];
+    const bool a_in = a[2] >= kNearMm, b_in = b[2] >= kNearMm;
+    if (a_in) out.push_back(a);
+    if (a_in != b_in) out.push_back(a + (b - a) * ((kNearMm - a[2]) / (b[2] - a[2])));
+  }
+  return out;
+}
+
+cv::Matx33d intrinsics(const geometry::CameraModel& camera) {
+  return {camera.fx(), 0, camera.cx(), 0, camera.fy(), camera.cy(), 0, 0, 1};
+}
+
+// Texture pixels per image pixel around `pixel` under the image -> texture map `inverse`.
+double minification(const cv::Matx33d& inverse, cv::Point2d pixel) {
+  const auto map = [&](double x, double y) {
+    const cv::Vec3d t = inverse * cv::Vec3d(x, y, 1);
+    return cv::Point2d(t[0] / t[2], t[1] / t[2]);
+  };
+  const cv::Point2d o = map(pixel.x, pixel.y);
+  const cv::Point2d dx = map(pixel.x + 1, pixel.y) - o, dy = map(pixel.x, pixel.y + 1) - o;
+  return std::sqrt(std::abs(dx.x * dy.y - dx.y * dy.x));
+}
+
+// The whole pixels an outline (pixel edges) touches.
+cv::Rect pixelBounds(const std::vector<cv::Point2d>& outline) {
+  double x0 = outline[0].x, y0 = outline[0].y, x1 = x0, y1 = y0;
+  for (const cv::Point2d& p : outline) {
+    x0 = std::min(x0, p.x), y0 = std::min(y0, p.y), x1 = std::max(x1, p.x), y1 = std::max(y1, p.y);
+  }
+  // Clamped first: a corner just in front of the near plane projects very far out.
+  const auto whole = [](double v) { return static_cast<int>(std::clamp(v, -1e6, 1e6)); };
+  return cv::Rect(cv::Point(whole(std::floor(x0)), whole(std::floor(y0))),
+                  cv::Point(whole(std::ceil(x1)) + 1, whole(std::ceil(y1)) + 1));
+}
+
+}  // namespace
+
+SceneRenderer::SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
+                             std::array<geometry::CameraModel, 2> eyes)
+    : scene_(std::move(scene)), face_(std::move(face)), head_(baseline_mm), eyes_(eyes) {}
+
+cv::Mat SceneRenderer::render(const geometry::HeadAngles& physical, geometry::Eye eye,
+                              const cv::Vec3d& target_mm) const {
+  const geometry::CameraModel& cam = camera(eye);
+  cv::Mat image(cam.height(), cam.width(), CV_8UC3, cv::Scalar::all(0));
+  const geometry::Pose pose = head_.eyePose(physical, eye);
+  for (const TexturedPlane& plane : scene_.planes()) drawPlane(image, plane, pose, cam);
+  drawPlane(image, face_.planeAt(target_mm), pose, cam);
+  return image;
+}
+
+std::optional<cv::Point2d> SceneRenderer::project(const geometry::HeadAngles& physical,
+                                                  geometry::Eye eye,
+                                                  const cv::Vec3d& point_mm) const {
+  return camera(eye).project(head_.eyePose(physical, eye).toLocal(point_mm));
+}
+
+void SceneRenderer::drawPlane(cv::Mat& image, const TexturedPlane& plane,
+                              const geometry::Pose& eye_pose, const geometry::CameraModel& camera) {
+  std::array<cv::Vec3d, 4> corners = plane.corners();
+  bool clipped = false;
+  for (cv::Vec3d& c : corners) {
+    c = eye_pose.toLocal(c);
+    clipped = clipped || c[2] < kNearMm;
+  }
+  const std::vector<cv::Vec3d> front = clipped ? clipToFront(corners)
+                                               : std::vector<cv::Vec3d>(corners.begin(), corners.end());
+  if (front.size() < 3) return;
+  const cv::Matx33d k = intrinsics(camera);
+  std::vector<cv::Point2d> outline;
+  for (const cv::Vec3d& c : front) outline.emplace_back(k(0, 0) * c[0] / c[2] + k(0, 2), k(1, 1) * c[1] / c[2] + k(1, 2));
+  const cv::Rect roi = pixelBounds(outline) & cv::Rect(0, 0, image.cols, image.rows);
+  if (roi.empty()) return;
+
+  // Texture (level 0, pixel edges) -> image (pixel edges): K [R^T u, R^T v, R^T (o - c)].
+  const cv::Matx33d rt = eye_pose.rotation.t();
+  const cv::Vec3d cu = rt * plane.u_step, cv_ = rt * plane.v_step, co = rt * (plane.origin - eye_pose.position);
+  const cv::Matx33d to_image = k * cv::Matx33d(cu[0], cv_[0], co[0], cu[1], cv_[1], co[1], cu[2], cv_[2], co[2]);
+
+  const cv::Point2d middle(roi.x + roi.width / 2.0, roi.y + roi.height / 2.0);
+  const double texels_per_pixel = minification(to_image.inv(), middle);
+  const int top_level = static_cast<int>(plane.pyramid.size()) - 1;
+  const int level = std::clamp(static_cast<int>(std::floor(std::log2(std::max(1.0, texels_per_pixel)))), 0, top_level);
+  const cv::Mat& texture = plane.pyramid[static_cast<std::size_t>(level)];
+  const double sx = static_cast<double>(texture.cols) / plane.size().width;
+  const double sy = static_cast<double>(texture.rows) / plane.size().height;
+
+  // warpPerspective speaks pixel centres: centre = edge - 0.5 on both sides; then the ROI.
+  const cv::Matx33d from_level(1 / sx, 0, 0.5 / sx, 0, 1 / sy, 0.5 / sy, 0, 0, 1);
+  const cv::Matx33d to_roi(1, 0, -0.5 - roi.x, 0, 1, -0.5 - roi.y, 0, 0, 1);
+  const cv::Matx33d h = to_roi * to_image * from_level;
+
+  cv::Mat target = image(roi);
+  if (!clipped) {
+    cv::warpPerspective(texture, target, h, roi.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+    return;
+  }
+  // Part of the plane is behind the eye: the warp would also paint the backward extensions of
+  // rays there, so only the projection of the part in front is kept.
+  cv::Mat warped = target.clone();
+  cv::warpPerspective(texture, warped, h, roi.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  constexpr int kShift = 4;
+  std::vector<cv::Point> polygon;
+  for (const cv::Point2d& p : outline) {
+    polygon.emplace_back(static_cast<int>(std::lround((p.x - 0.5 - roi.x) * (1 << kShift))),
+                         static_cast<int>(std::lround((p.y - 0.5 - roi.y) * (1 << kShift))));
+  }
+  cv::Mat mask(roi.size(), CV_8UC1, cv::Scalar(0));
+  cv::fillConvexPoly(mask, polygon, cv::Scalar(255), cv::LINE_8, kShift);
+  warped.copyTo(target, mask);
+}
+
+}  // namespace vergence::sim
