@@ -1,0 +1,99 @@
+// Geometric vergence: one command puts the face on both optical axes, pan balances the
+// vergence, triggers behave, the neck's limits are respected.
+#include <gtest/gtest.h>
+
+#include "control_test_support.hpp"
+#include "vergence/control/geometric_controller.hpp"
+#include "vergence/control/move_planner.hpp"
+#include "vergence/geometry/joint_mapping.hpp"
+
+namespace vergence::control {
+namespace {
+
+using testing::defaultContext;
+using testing::observe;
+using testing::projectInto;
+
+void expectCentred(const ControlContext& c, const geometry::HeadAngles& a, const cv::Vec3d& p) {
+  for (geometry::Eye eye : {geometry::Eye::Left, geometry::Eye::Right}) {
+    const auto pixel = projectInto(c, a, eye, p);
+    ASSERT_TRUE(pixel);
+    EXPECT_NEAR(pixel->x, c.camera.cx(), 0.01);
+    EXPECT_NEAR(pixel->y, c.camera.cy(), 0.01);
+  }
+}
+
+TEST(GeometricController, OneFixationCentresTheFaceInBothEyes) {
+  const ControlContext c = defaultContext();
+  GeometricController controller(c);
+  const geometry::HeadAngles start{4, -2, 1.5, 0.5};
+  for (const cv::Vec3d& p : {cv::Vec3d(30, -20, 500), cv::Vec3d(-120, 40, 900), cv::Vec3d(0, 0, 160)}) {
+    const auto command = controller.update(observe(c, start, p), {start, 0, std::nullopt});
+    ASSERT_TRUE(command);
+    EXPECT_TRUE(command->fixation);
+    expectCentred(c, command->angles, p);
+  }
+}
+
+TEST(GeometricController, PanMakesTheVergenceSymmetric) {
+  const ControlContext c = defaultContext();
+  GeometricController controller(c);
+  const cv::Vec3d p(200, 0, 600);
+  const auto command = controller.update(observe(c, {}, p), {{}, 0, std::nullopt});
+  ASSERT_TRUE(command);
+  EXPECT_GT(command->angles.pan_deg, 15);
+  EXPECT_NEAR(command->angles.left_deg, command->angles.right_deg, 1e-9);
+}
+
+TEST(GeometricController, AtThePanLimitTheEyesStillFixate) {
+  const ControlContext c = defaultContext();
+  GeometricController controller(c);
+  // 60 degrees to the right: beyond the pan's 45.
+  const cv::Vec3d p(600 * std::tan(60 * M_PI / 180), 0, 600);
+  geometry::HeadAngles start{40, 0, 10, -10};
+  const auto command = controller.update(observe(c, start, p, 40), {start, 0, std::nullopt});
+  ASSERT_TRUE(command);
+  const geometry::AngleRange pan = geometry::angleRange(c.servos.joint(Joint::Pan));
+  EXPECT_NEAR(command->angles.pan_deg, pan.high_deg, 1e-9);
+  expectCentred(c, command->angles, p);
+}
+
+TEST(GeometricController, HoldsWhenBothEyesAreWithinTolerance) {
+  const ControlContext c = defaultContext();
+  GeometricController controller(c);
+  const cv::Vec3d p(0, 0, 700);
+  const auto a = c.head.lookAt(p);
+  ASSERT_TRUE(a);
+  EXPECT_FALSE(controller.update(observe(c, *a, p), {*a, 0, std::nullopt}));
+}
+
+TEST(GeometricController, OnCommandFixatesOncePerRequest) {
+  ControlContext c = defaultContext();
+  c.control.geometric_trigger = GeometricTrigger::OnCommand;
+  GeometricController controller(c);
+  const cv::Vec3d p(50, 0, 400);
+  const auto faces = observe(c, {}, p);
+  EXPECT_FALSE(controller.update(faces, {{}, 0, std::nullopt}));
+  EXPECT_TRUE(controller.requestFixation());
+  EXPECT_TRUE(controller.update(faces, {{}, 0, std::nullopt}));
+  EXPECT_FALSE(controller.update(faces, {{}, 0, std::nullopt}));
+}
+
+TEST(GeometricController, EyesOffTargetMoveDecisivelyNeckChangesBelowDeadbandAreHeld) {
+  const ControlContext c = defaultContext();
+  GeometricController controller(c);
+  const cv::Vec3d p(0, 0, 700);
+  auto a = *c.head.lookAt(p);
+  a.left_deg += 0.3;  // about 2.2 px off in the left eye: beyond the 2 px tolerance
+  const auto command = controller.update(observe(c, a, p), {a, 0, std::nullopt});
+  ASSERT_TRUE(command);
+  EXPECT_EQ(command->policy[static_cast<int>(Joint::Left)], MovePolicy::Decisive);
+  EXPECT_EQ(command->policy[static_cast<int>(Joint::Right)], MovePolicy::HoldIfSmall);
+  EXPECT_EQ(command->policy[static_cast<int>(Joint::Pan)], MovePolicy::HoldIfSmall);
+  // The neck change is tiny: it is kept, and the eyes alone fixate.
+  EXPECT_DOUBLE_EQ(command->angles.pan_deg, a.pan_deg);
+  expectCentred(c, command->angles, p);
+}
+
+}  // namespace
+}  // namespace vergence::control
