@@ -1,0 +1,198 @@
+// Config, health, metrics, OpenAPI, the simulation endpoints and the generic error paths
+// (404, 405 with Allow, 413, 503) over loopback.
+#include <array>
+#include <atomic>
+#include <set>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "api/api_fixture.hpp"
+#include "api/test_rigs.hpp"
+
+namespace vergence::testing {
+namespace {
+
+using nlohmann::json;
+
+class ServiceApi : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()).release(); }
+  static void TearDownTestSuite() {
+    delete app_;
+    app_ = nullptr;
+  }
+  static int port() { return app_->port(); }
+  static app::Application* app_;
+};
+app::Application* ServiceApi::app_ = nullptr;
+
+std::string detailOf(const JsonReply& reply) { return reply.body.value("detail", std::string()); }
+
+TEST_F(ServiceApi, ConfigIsTheEffectiveConfiguration) {
+  const JsonReply reply = request(port(), "GET", "/api/config");
+  ASSERT_EQ(reply.status, 200);
+  EXPECT_EQ(reply.body["cameras"]["width"], 320);
+  EXPECT_EQ(reply.body["servos"]["joints"]["pan"]["neutral_qus"], 5984);
+  EXPECT_TRUE(reply.body["control"]["mode"].is_string());
+}
+
+TEST_F(ServiceApi, ConfigPatchChangesRunTimeParameters) {
+  JsonReply reply = request(port(), "PATCH", "/api/config",
+                            json{{"control", {{"converge_tolerance_px", 3.5}}}, {"rig", {{"baseline_mm", 104.0}}}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["control"]["converge_tolerance_px"], 3.5);
+  reply = request(port(), "GET", "/api/config");
+  EXPECT_EQ(reply.body["control"]["converge_tolerance_px"], 3.5);
+  EXPECT_EQ(reply.body["rig"]["baseline_mm"], 104.0);
+  EXPECT_EQ(request(port(), "PATCH", "/api/config", json{{"rig", {{"baseline_mm", 100.0}}}}).status, 200);
+}
+
+TEST_F(ServiceApi, ConfigPatchIsValidatedLikeTheFile) {
+  JsonReply reply = request(port(), "PATCH", "/api/config", json{{"rig", {{"baseline_mm", -5}}}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("rig.baseline_mm"), std::string::npos) << detailOf(reply);
+  reply = request(port(), "PATCH", "/api/config", json{{"detector", {{"colour", "blue"}}}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("colour"), std::string::npos) << detailOf(reply);
+  reply = request(port(), "PATCH", "/api/config", json{{"http", {{"port", 9999}}}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("http.port"), std::string::npos) << detailOf(reply);
+  EXPECT_EQ(request(port(), "PATCH", "/api/config", std::optional<std::string>("nope")).status, 400);
+  EXPECT_EQ(request(port(), "GET", "/api/config").body["http"]["port"], 0);
+}
+
+TEST_F(ServiceApi, HealthIsOkOrDegradedWithReasons) {
+  const JsonReply reply = request(port(), "GET", "/api/health");
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  const std::string state = reply.body["state"];
+  EXPECT_TRUE(state == "ok" || state == "degraded") << reply.raw;
+  EXPECT_TRUE(reply.body["reasons"].is_array());
+  for (const char* check : {"cameras", "servos", "loop"}) EXPECT_TRUE(reply.body["checks"].contains(check));
+  EXPECT_EQ(reply.body["checks"]["cameras"]["state"], "ok");
+}
+
+TEST_F(ServiceApi, MetricsArePrometheusText) {
+  const JsonReply reply = request(port(), "GET", "/metrics");
+  ASSERT_EQ(reply.status, 200);
+  EXPECT_EQ(reply.headers.find("Content-Type")->second.rfind("text/plain", 0), 0u);
+  for (const char* name : {"vergence_loop_hz", "vergence_detect_ms", "vergence_frames_dropped_total",
+                           "vergence_stream_clients", "vergence_servo_commands_total", "vergence_jpeg_encodes_total"}) {
+    EXPECT_NE(reply.raw.find(std::string("# TYPE ") + name + " "), std::string::npos) << name;
+    EXPECT_NE(reply.raw.find(std::string("\n") + name + " "), std::string::npos) << name;
+  }
+  EXPECT_NE(reply.raw.find("vergence_http_requests_total{code=\"200\"}"), std::string::npos);
+}
+
+TEST_F(ServiceApi, UnknownRouteIs404Json) {
+  const JsonReply reply = request(port(), "GET", "/api/nothing-here");
+  EXPECT_EQ(reply.status, 404);
+  EXPECT_EQ(reply.body["error"], "not found");
+  EXPECT_NE(detailOf(reply).find("/api/nothing-here"), std::string::npos);
+  EXPECT_EQ(request(port(), "GET", "/stream/middle.mjpg").status, 404);
+  EXPECT_EQ(request(port(), "GET", "/snapshot/third.jpg").status, 404);
+  EXPECT_EQ(request(port(), "GET", "/missing.js").status, 404);
+}
+
+TEST_F(ServiceApi, WrongMethodIs405WithAllow) {
+  JsonReply reply = request(port(), "DELETE", "/api/status");
+  EXPECT_EQ(reply.status, 405);
+  EXPECT_EQ(reply.headers.find("Allow")->second, "GET, HEAD");
+  EXPECT_EQ(reply.body["error"], "method not allowed");
+  reply = request(port(), "GET", "/api/jog");
+  EXPECT_EQ(reply.status, 405);
+  EXPECT_EQ(reply.headers.find("Allow")->second, "POST");
+  reply = request(port(), "POST", "/api/config", json::object());
+  EXPECT_EQ(reply.status, 405);
+  EXPECT_EQ(reply.headers.find("Allow")->second, "GET, HEAD, PATCH");
+  EXPECT_EQ(request(port(), "PUT", "/stream/left.mjpg", json::object()).status, 405);
+}
+
+TEST_F(ServiceApi, OversizedBodyIs413) {
+  const std::string big = R"({"mode": ")" + std::string(100 * 1024, 'x') + R"("})";
+  const JsonReply reply = request(port(), "PUT", "/api/mode", std::optional<std::string>(big));
+  EXPECT_EQ(reply.status, 413);
+  EXPECT_EQ(reply.body["error"], "body too large");
+}
+
+TEST_F(ServiceApi, SimShowsTheTruthAndPlacesTheTarget) {
+  JsonReply reply = request(port(), "GET", "/api/sim");
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_NEAR(reply.body["target_mm"]["z"].get<double>(), 600, 1e-6);
+  EXPECT_GT(reply.body["true_depth_mm"].get<double>(), 0);
+  reply = request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 50}, {"y", -20}, {"z", 900}}}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  reply = request(port(), "GET", "/api/sim");
+  EXPECT_NEAR(reply.body["target_mm"]["x"].get<double>(), 50, 1e-6);
+  EXPECT_NEAR(reply.body["target_mm"]["z"].get<double>(), 900, 1e-6);
+  EXPECT_EQ(reply.body["motion"], "fixed");
+  reply = request(port(), "PUT", "/api/sim/target", json{{"motion", "circle"}, {"width_mm", 200}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["motion"], "circle");
+  ASSERT_EQ(request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", 600}}}}).status, 200);
+}
+
+TEST_F(ServiceApi, SimRefusesBadTargets) {
+  JsonReply reply = request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", -100}}}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("position_mm"), std::string::npos) << detailOf(reply);
+  reply = request(port(), "PUT", "/api/sim/target", json{{"motion", "zigzag"}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("motion"), std::string::npos) << detailOf(reply);
+  EXPECT_EQ(request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}}}}).status, 400);
+}
+
+TEST_F(ServiceApi, StreamClientsAboveTheCapGet503) {
+  Config config = apiTestConfig();
+  config.http.max_stream_clients = 2;
+  auto capped = startApp(config);
+  const int capped_port = capped->port();
+  std::array<std::atomic<bool>, 2> connected{};
+  std::atomic<bool> hang_up{false};
+  std::vector<std::jthread> holders;
+  for (std::size_t i = 0; i < connected.size(); ++i) {
+    holders.emplace_back([&, i, capped_port] {
+      httplib::Client client("127.0.0.1", capped_port);
+      client.Get("/stream/left.mjpg", [&](const char*, std::size_t) {
+        connected[i] = true;
+        return !hang_up.load();
+      });
+    });
+  }
+  ASSERT_TRUE(waitForStatus(capped_port, [&](const json&) { return connected[0] && connected[1]; }));
+  const JsonReply reply = request(capped_port, "GET", "/stream/right.mjpg");
+  EXPECT_EQ(reply.status, 503);
+  EXPECT_EQ(reply.body["error"], "too many stream clients");
+  EXPECT_NE(request(capped_port, "GET", "/metrics").raw.find("vergence_stream_clients 2"), std::string::npos);
+  hang_up = true;
+  holders.clear();
+  EXPECT_TRUE(waitForStatus(capped_port, [&](const json&) {
+    return request(capped_port, "GET", "/metrics").raw.find("vergence_stream_clients 0") != std::string::npos;
+  }));
+}
+
+TEST(HardwareRig, SimIs404WhenTheRigIsNotSimulated) {
+  const Config config = apiTestConfig();
+  auto app = startApp(config, std::make_unique<HardwareLookingRig>(config));
+  JsonReply reply = request(app->port(), "GET", "/api/sim");
+  EXPECT_EQ(reply.status, 404);
+  EXPECT_EQ(reply.body["error"], "not simulated");
+  EXPECT_EQ(request(app->port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", 500}}}}).status, 404);
+}
+
+TEST(UnpluggedCameras, SnapshotsStreamsAndHealthSayTheSourceIsDown) {
+  const Config config = apiTestConfig();
+  app::Application app(config, std::make_unique<UnpluggedRig>(config));
+  app.start();
+  JsonReply reply = request(app.port(), "GET", "/snapshot/left.jpg");
+  EXPECT_EQ(reply.status, 503);
+  EXPECT_EQ(reply.body["error"], "source down");
+  EXPECT_EQ(request(app.port(), "GET", "/stream/stereo.mjpg").status, 503);
+  reply = request(app.port(), "GET", "/api/health");
+  EXPECT_EQ(reply.status, 503);
+  EXPECT_EQ(reply.body["state"], "down");
+  EXPECT_NE(reply.body["reasons"].dump().find("unplugged"), std::string::npos) << reply.raw;
+}
+
+}  // namespace
+}  // namespace vergence::testing

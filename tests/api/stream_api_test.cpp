@@ -1,0 +1,179 @@
+// MJPEG streams, snapshots, the mjpg-streamer URLs and Server-Sent Events over loopback; the
+// streams also read by OpenCV's VideoCapture (FFmpeg backend), several clients at once.
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <opencv2/videoio.hpp>
+
+#include "api/api_fixture.hpp"
+
+namespace vergence::testing {
+namespace {
+
+using nlohmann::json;
+
+class StreamApi : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()).release(); }
+  static void TearDownTestSuite() {
+    delete app_;
+    app_ = nullptr;
+  }
+  static int port() { return app_->port(); }
+  static std::string url(const std::string& path) { return "http://127.0.0.1:" + std::to_string(port()) + path; }
+  static app::Application* app_;
+};
+app::Application* StreamApi::app_ = nullptr;
+
+void expectFrames(const MjpegRead& read, std::size_t parts, cv::Size size) {
+  ASSERT_EQ(read.status, 200) << read.head;
+  EXPECT_EQ(read.content_type, "multipart/x-mixed-replace;boundary=vergenceframe");
+  EXPECT_EQ(read.head.rfind("--vergenceframe\r\n", 0), 0u) << "the boundary line comes before the first part";
+  ASSERT_TRUE(read.error.empty()) << read.error;
+  ASSERT_EQ(read.parts.size(), parts);
+  std::optional<double> previous;
+  for (const MjpegPart& part : read.parts) {
+    EXPECT_EQ(part.content_type, "image/jpeg");
+    EXPECT_EQ(part.content_length, part.jpeg.size());
+    ASSERT_TRUE(part.timestamp.has_value());
+    if (previous) {
+      EXPECT_GT(*part.timestamp, *previous) << "each part is a newer frame";
+    }
+    previous = part.timestamp;
+    const cv::Mat image = decodeJpeg(part.jpeg);
+    ASSERT_FALSE(image.empty());
+    EXPECT_EQ(image.size(), size);
+  }
+}
+
+TEST_F(StreamApi, EachEyeStreamsDecodableFramesOfTheCameraSize) {
+  expectFrames(readMjpeg(port(), "/stream/left.mjpg", 3), 3, {320, 240});
+  expectFrames(readMjpeg(port(), "/stream/right.mjpg", 3), 3, {320, 240});
+}
+
+TEST_F(StreamApi, StereoIsSideBySideAndWidthScales) {
+  expectFrames(readMjpeg(port(), "/stream/stereo.mjpg", 2), 2, {640, 240});
+  expectFrames(readMjpeg(port(), "/stream/stereo.mjpg?width=320&quality=50&overlay=1", 2), 2, {320, 120});
+  expectFrames(readMjpeg(port(), "/stream/left.mjpg?width=160&fps=10", 2), 2, {160, 120});
+}
+
+TEST_F(StreamApi, LowerQualityMakesSmallerParts) {
+  const MjpegRead low = readMjpeg(port(), "/stream/left.mjpg?quality=10", 1);
+  const MjpegRead high = readMjpeg(port(), "/stream/left.mjpg?quality=95", 1);
+  ASSERT_EQ(low.parts.size(), 1u);
+  ASSERT_EQ(high.parts.size(), 1u);
+  EXPECT_LT(low.parts[0].jpeg.size(), high.parts[0].jpeg.size());
+}
+
+TEST_F(StreamApi, BadOptionsAre400NamingTheOption) {
+  for (const std::string option : {"quality=0", "quality=abc", "width=3", "fps=0", "overlay=maybe"}) {
+    const JsonReply reply = request(port(), "GET", "/stream/left.mjpg?" + option);
+    EXPECT_EQ(reply.status, 400) << option;
+    const std::string name = option.substr(0, option.find('='));
+    EXPECT_NE(reply.body["detail"].get<std::string>().find(name), std::string::npos) << reply.raw;
+  }
+  EXPECT_EQ(request(port(), "GET", "/snapshot/left.jpg?quality=101").status, 400);
+}
+
+TEST_F(StreamApi, SnapshotIsOneJpegOfTheNewestFrame) {
+  const JsonReply reply = request(port(), "GET", "/snapshot/left.jpg");
+  ASSERT_EQ(reply.status, 200);
+  EXPECT_EQ(reply.headers.find("Content-Type")->second, "image/jpeg");
+  EXPECT_EQ(decodeJpeg(reply.raw).size(), cv::Size(320, 240));
+  EXPECT_EQ(decodeJpeg(request(port(), "GET", "/snapshot/stereo.jpg?width=200").raw).size(), cv::Size(200, 75));
+}
+
+TEST_F(StreamApi, MjpgStreamerUrlsAnswer) {
+  expectFrames(readMjpeg(port(), "/?action=stream", 2), 2, {320, 240});
+  expectFrames(readMjpeg(port(), "/?action=stream&eye=stereo", 1), 1, {640, 240});
+  const JsonReply snapshot = request(port(), "GET", "/?action=snapshot&eye=right");
+  ASSERT_EQ(snapshot.status, 200);
+  EXPECT_EQ(decodeJpeg(snapshot.raw).size(), cv::Size(320, 240));
+  EXPECT_EQ(request(port(), "GET", "/?action=dance").status, 400);
+  EXPECT_EQ(request(port(), "GET", "/?action=stream&eye=third").status, 400);
+}
+
+TEST_F(StreamApi, RootWithoutActionIsTheDashboard) {
+  const JsonReply reply = request(port(), "GET", "/");
+  ASSERT_EQ(reply.status, 200);
+  EXPECT_EQ(reply.headers.find("Content-Type")->second.rfind("text/html", 0), 0u);
+  EXPECT_NE(reply.raw.find("app.js"), std::string::npos);
+  EXPECT_EQ(request(port(), "GET", "/app.js").status, 200);
+  EXPECT_EQ(request(port(), "GET", "/style.css").headers.find("Content-Type")->second.rfind("text/css", 0), 0u);
+}
+
+TEST_F(StreamApi, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
+  const hub::HubStats before = app_->hub().stats();
+  std::vector<MjpegRead> reads(4);
+  {
+    std::vector<std::jthread> clients;
+    for (auto& read : reads) clients.emplace_back([&] { read = readMjpeg(port(), "/stream/right.mjpg?quality=61", 8); });
+  }
+  const hub::HubStats after = app_->hub().stats();
+  for (const auto& read : reads) ASSERT_EQ(read.parts.size(), 8u) << read.error;
+  // Four clients took 32 parts between them, yet no frame was encoded twice for these options.
+  EXPECT_LE(after.encodes - before.encodes, after.published - before.published + 1);
+}
+
+TEST_F(StreamApi, EventsCarryOneStatusPerCycle) {
+  httplib::Client client("127.0.0.1", port());
+  std::string text;
+  std::string content_type;
+  client.Get(
+      "/api/events",
+      [&](const httplib::Response& r) {
+        content_type = r.get_header_value("Content-Type");
+        return r.status == 200;
+      },
+      [&](const char* data, std::size_t length) {
+        text.append(data, length);
+        std::size_t events = 0;
+        for (auto pos = text.find("event: status\n"); pos != std::string::npos; pos = text.find("event: status\n", pos + 1)) ++events;
+        return events < 4;
+      });
+  EXPECT_EQ(content_type, "text/event-stream");
+  EXPECT_EQ(text.rfind("retry: ", 0), 0u);
+  std::vector<std::uint64_t> frames;
+  for (auto pos = text.find("data: "); pos != std::string::npos; pos = text.find("data: ", pos + 1)) {
+    const auto end = text.find('\n', pos);
+    const json status = json::parse(text.substr(pos + 6, end - pos - 6));
+    EXPECT_TRUE(status.contains("servos"));
+    frames.push_back(status["frame"].get<std::uint64_t>());
+  }
+  ASSERT_GE(frames.size(), 3u);
+  for (std::size_t i = 2; i < frames.size(); ++i) EXPECT_GT(frames[i], frames[i - 1]);
+}
+
+TEST_F(StreamApi, OpenCvReadsEveryStream) {
+  for (const auto& [path, size] : {std::pair{"/stream/left.mjpg", cv::Size(320, 240)},
+                                   std::pair{"/stream/stereo.mjpg?width=480", cv::Size(480, 180)},
+                                   std::pair{"/?action=stream&eye=right", cv::Size(320, 240)}}) {
+    cv::VideoCapture capture(url(path), cv::CAP_FFMPEG);
+    ASSERT_TRUE(capture.isOpened()) << path;
+    for (int i = 0; i < 5; ++i) {
+      cv::Mat frame;
+      ASSERT_TRUE(capture.read(frame)) << path << " frame " << i;
+      EXPECT_EQ(frame.size(), size) << path;
+    }
+  }
+}
+
+TEST_F(StreamApi, SeveralOpenCvClientsAtOnce) {
+  std::vector<int> decoded(4, 0);
+  {
+    std::vector<std::jthread> clients;
+    for (std::size_t i = 0; i < decoded.size(); ++i) {
+      clients.emplace_back([&, i] {
+        cv::VideoCapture capture(url(i % 2 ? "/stream/left.mjpg" : "/stream/stereo.mjpg"), cv::CAP_FFMPEG);
+        cv::Mat frame;
+        for (int n = 0; n < 10 && capture.read(frame); ++n) {
+          if (frame.cols == (i % 2 ? 320 : 640) && frame.rows == 240) ++decoded[i];
+        }
+      });
+    }
+  }
+  for (std::size_t i = 0; i < decoded.size(); ++i) EXPECT_EQ(decoded[i], 10) << "client " << i;
+}
+
+}  // namespace
+}  // namespace vergence::testing
