@@ -1,0 +1,32 @@
+// A control loop on the simulated rig in stepped mode, for the loop's component tests.
+#pragma once
+
+#include <memory>
+
+#include "vergence/config/config.hpp"
+#include "vergence/loop/control_loop.hpp"
+#include "vergence/sim/simulated_rig.hpp"
+
+namespace vergence::loop::testing {
+
+inline Config steppedConfig(double baseline_mm = 100, const std::string& mode = "geometric") {
+  Config config;
+  config.rig.baseline_mm = baseline_mm;
+  config.control.mode = mode;
+  config.sim.realtime = false;
+  config.sim.profile = "ideal";
+  config.sim.target.motion = SimMotion::Fixed;
+  config.sim.target.position_mm = {0, 0, 600};
+  config.sim.face_image = std::string(VERGENCE_TEST_DATA_DIR) + "/astronaut-head.png";
+  return config;
+}
+
+struct SimLoop {
+  explicit SimLoop(const Config& c)
+      : config(c), rig(sim::makeSimulatedRig(c)), loop(config, *rig, nullptr) {}
+  Config config;
+  std::unique_ptr<sim::SimulatedRig> rig;
+  ControlLoop loop;
+};
+
+}  // namespace vergence::loop::testing
