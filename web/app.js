@@ -338,7 +338,7 @@ function setConnected(up) {
 function loadViews() {
   const bust = Date.now();
   for (const eye of ['left', 'right']) {
-    $(`view-${eye}`).src = `/stream/${eye}.mjpg?overlay=1&width=640&quality=75&t=${bust}`;
+    $(`view-${eye}`).src = `/stream/${eye}.mjpg?overlay=1&quality=75&t=${bust}`;
   }
 }
 

@@ -1,0 +1,142 @@
+// End-to-end: the real server on a free loopback port, the dashboard in Debian's chromium
+// (headless, driven by playwright-core). Checks the views update, the mode switch, a jog, the
+// depth, and writes a screenshot under the build folder.
+// Args: <server binary> <build dir>
+import { spawn } from 'node:child_process';
+import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import path from 'node:path';
+import assert from 'node:assert/strict';
+import { chromium } from 'playwright-core';
+
+const [serverBinary, buildDir] = process.argv.slice(2);
+if (!serverBinary || !buildDir) {
+  console.error('usage: dashboard.test.mjs <server binary> <build dir>');
+  process.exit(2);
+}
+const work = path.join(buildDir, 'test-output', 'browser_dashboard');
+mkdirSync(work, { recursive: true });
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+// Polls `fn` until it returns a truthy value; bounded by attempts, not by a timing claim.
+async function eventually(what, fn, attempts = 150, everyMs = 100) {
+  let last;
+  for (let i = 0; i < attempts; ++i) {
+    try { last = await fn(); if (last) return last; } catch (e) { last = e; }
+    await sleep(everyMs);
+  }
+  throw new Error(`never happened: ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
+}
+
+function startServer() {
+  const config = path.join(work, 'config.json');
+  writeFileSync(config, JSON.stringify({
+    http: { bind: '127.0.0.1', port: 0 },
+    cameras: { left: 'sim', right: 'sim', width: 640, height: 480, fps: 30, hfov_deg: 75.0 },
+    servos: { device: 'sim', on_exit: 'neutral' },
+    control: { mode: 'geometric' },
+    sim: { realtime: true, target: { motion: 'fixed', position_mm: [0, 0, 700] } },
+  }, null, 2));
+  const child = spawn(serverBinary, ['--config', config, '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  let out = '';
+  child.stderr.on('data', (d) => process.stderr.write(d));
+  const port = new Promise((resolve, reject) => {
+    child.stdout.on('data', (d) => {
+      out += d;
+      const m = out.match(/listening on http:\/\/127\.0\.0\.1:(\d+)/);
+      if (m) resolve(Number(m[1]));
+    });
+    child.on('exit', (code) => reject(new Error(`server exited with ${code}`)));
+  });
+  return { child, port };
+}
+
+async function main() {
+  const server = startServer();
+  const port = await server.port;
+  const base = `http://127.0.0.1:${port}`;
+  const api = async (method, p, body) => {
+    const res = await fetch(base + p, {
+      method, headers: body ? { 'Content-Type': 'application/json' } : {}, body: body ? JSON.stringify(body) : undefined,
+    });
+    return { status: res.status, body: await res.json() };
+  };
+  const profile = mkdtempSync(path.join(tmpdir(), 'vergence-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: '/usr/bin/chromium',
+    headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync'],
+    viewport: { width: 1440, height: 960 },
+  });
+  try {
+    const page = context.pages()[0] || await context.newPage();
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(base + '/');
+    await eventually('the connection shows connected', async () => (await page.textContent('#connection')) === 'connected');
+
+    // Both live views show frames of the camera size.
+    for (const eye of ['left', 'right']) {
+      await eventually(`the ${eye} view has a frame`, () =>
+        page.$eval(`#view-${eye}`, (img) => img.complete && img.naturalWidth === 640 && img.naturalHeight === 480));
+    }
+    // ...and keep updating: with the target circling, two element screenshots differ.
+    await api('PUT', '/api/sim/target', { motion: 'circle', width_mm: 300, speed_mm_s: 200 });
+    for (const eye of ['left', 'right']) {
+      const first = await page.locator(`#view-${eye}`).screenshot();
+      await eventually(`the ${eye} view updates`, async () =>
+        !(await page.locator(`#view-${eye}`).screenshot()).equals(first));
+    }
+    await api('PUT', '/api/sim/target', { position_mm: { x: 0, y: 0, z: 700 } });
+
+    // The depth shows, as a number in millimetres.
+    const depth = await eventually('a depth reading', async () => {
+      const text = await page.textContent('#depth-value');
+      return /^\d+$/.test(text) ? Number(text) : null;
+    }, 300);
+    assert.ok(depth > 100 && depth < 5000, `depth ${depth} mm is plausible`);
+    await page.waitForFunction(() => document.querySelectorAll('#modes button').length >= 3);
+
+    // The mode switch changes the server's mode.
+    await page.click('#modes button[data-mode="manual"]');
+    await eventually('the server is in manual mode', async () => (await api('GET', '/api/status')).body.mode === 'manual');
+    await eventually('the manual button is active', () => page.$eval('#modes button[data-mode="manual"]', (b) => b.classList.contains('active')));
+
+    // A jog in manual mode changes the servo reading: the button, then the keyboard.
+    const panBefore = (await api('GET', '/api/status')).body.servos.pan.position_qus;
+    const shownBefore = await page.textContent('#angle-pan');
+    await page.click('#joint-pan button[data-dir="fwd"]');
+    await eventually('the pan servo moved', async () => (await api('GET', '/api/status')).body.servos.pan.position_qus > panBefore);
+    await eventually('the pan reading changed', async () => (await page.textContent('#angle-pan')) !== shownBefore);
+    const tiltBefore = (await api('GET', '/api/status')).body.servos.tilt.angle_deg;
+    await page.keyboard.press('8');  // tilt up: positive
+    await eventually('the 8 key tilted up', async () => (await api('GET', '/api/status')).body.servos.tilt.angle_deg > tiltBefore);
+    const leftBefore = (await api('GET', '/api/status')).body.servos.left.angle_deg;
+    await page.keyboard.press('q');  // left eye, gaze to the head's left: outward, negative
+    await eventually('the q key turned the left eye outward', async () => (await api('GET', '/api/status')).body.servos.left.angle_deg < leftBefore);
+
+    // The simulation panel shows the true distance beside the measured one.
+    await eventually('the sim panel is shown', () => page.$eval('#sim-panel', (el) => !el.classList.contains('hidden')));
+    await eventually('the true distance shows', async () => /^\d+$/.test(await page.textContent('#sim-true')));
+
+    await page.click('#modes button[data-mode="geometric"]');
+    await eventually('back in geometric mode', async () => (await api('GET', '/api/status')).body.mode === 'geometric');
+    await eventually('a depth reading again', async () => /^\d+$/.test(await page.textContent('#depth-value')), 300);
+    await sleep(1500);  // let the plot gather a little history for the picture
+    const shot = path.join(work, 'dashboard.png');
+    await page.screenshot({ path: shot });
+    console.log(`screenshot: ${shot}`);
+    assert.deepEqual(errors, [], 'no JavaScript errors on the page');
+    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel');
+  } finally {
+    await context.close();
+    rmSync(profile, { recursive: true, force: true });
+    server.child.kill('SIGTERM');
+  }
+}
+
+main().catch((e) => {
+  console.error(`FAIL: ${e.stack || e}`);
+  process.exit(1);
+});
