@@ -102,23 +102,19 @@ void SceneRenderer::drawPlane(cv::Mat& image, const TexturedPlane& plane,
   const int top_level = static_cast<int>(plane.pyramid.size()) - 1;
   const int level = std::clamp(static_cast<int>(std::floor(std::log2(std::max(1.0, texels_per_pixel)))), 0, top_level);
   const cv::Mat& texture = plane.pyramid[static_cast<std::size_t>(level)];
-  const double sx = static_cast<double>(texture.cols) / plane.size().width;
-  const double sy = static_cast<double>(texture.rows) / plane.size().height;
 
-  // warpPerspective speaks pixel centres: centre = edge - 0.5 on both sides; then the ROI.
-  const cv::Matx33d from_level(1 / sx, 0, 0.5 / sx, 0, 1 / sy, 0.5 / sy, 0, 0, 1);
+  // warpPerspective speaks pixel centres. cv::pyrDown puts level-L centre i on level-0 centre
+  // 2^L i, so level centres -> level-0 edges is u * 2^L + 0.5; image edges -> ROI centres.
+  const double grow = std::ldexp(1.0, level);
+  const cv::Matx33d from_level(grow, 0, 0.5, 0, grow, 0.5, 0, 0, 1);
   const cv::Matx33d to_roi(1, 0, -0.5 - roi.x, 0, 1, -0.5 - roi.y, 0, 0, 1);
   const cv::Matx33d h = to_roi * to_image * from_level;
 
-  cv::Mat target = image(roi);
-  if (!clipped) {
-    cv::warpPerspective(texture, target, h, roi.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
-    return;
-  }
-  // Part of the plane is behind the eye: the warp would also paint the backward extensions of
-  // rays there, so only the projection of the part in front is kept.
-  cv::Mat warped = target.clone();
-  cv::warpPerspective(texture, warped, h, roi.size(), cv::INTER_LINEAR, cv::BORDER_TRANSPARENT);
+  // The plane's outline decides which pixels it owns: the warp alone would drop the outer half
+  // texel (bilinear taps outside the texture) and, for a plane through the near plane, paint
+  // the backward extensions of rays with the part behind the eye.
+  cv::Mat warped;
+  cv::warpPerspective(texture, warped, h, roi.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
   constexpr int kShift = 4;
   std::vector<cv::Point> polygon;
   for (const cv::Point2d& p : outline) {
@@ -127,6 +123,7 @@ void SceneRenderer::drawPlane(cv::Mat& image, const TexturedPlane& plane,
   }
   cv::Mat mask(roi.size(), CV_8UC1, cv::Scalar(0));
   cv::fillConvexPoly(mask, polygon, cv::Scalar(255), cv::LINE_8, kShift);
+  cv::Mat target = image(roi);
   warped.copyTo(target, mask);
 }
 

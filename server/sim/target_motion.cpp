@@ -48,7 +48,11 @@ cv::Vec3d catmullRom(const cv::Vec3d& p0, const cv::Vec3d& p1, const cv::Vec3d& 
 }  // namespace
 
 TargetMotion::TargetMotion(const SimTargetConfig& config, unsigned seed, double start_time_s)
-    : config_(config), seed_(seed), start_time_s_(start_time_s), walk_rng_(seed) {}
+    : config_(config),
+      seed_(seed),
+      start_time_s_(start_time_s),
+      figure_eight_omega_(figureEightOmega(config)),
+      walk_rng_(seed) {}
 
 cv::Vec3d TargetMotion::position(double time_s) const {
   std::lock_guard lock(mutex_);
@@ -65,6 +69,7 @@ void TargetMotion::setMotion(const SimTargetConfig& config, double time_s) {
   std::lock_guard lock(mutex_);
   config_ = config;
   start_time_s_ = time_s;
+  figure_eight_omega_ = figureEightOmega(config);
   walk_.clear();
   walk_rng_.seed(seed_);
 }
@@ -100,7 +105,7 @@ cv::Vec3d TargetMotion::pathPosition(double elapsed_s) const {
       return centre + cv::Vec3d(half_width * std::cos(angle), half_width * std::sin(angle), 0);
     }
     case SimMotion::FigureEight: {
-      const double angle = figureEightOmega() * t;
+      const double angle = figure_eight_omega_ * t;
       return centre + cv::Vec3d(half_width * std::sin(angle),
                                 config_.height_mm / 2.0 * std::sin(2.0 * angle), 0);
     }
@@ -110,15 +115,15 @@ cv::Vec3d TargetMotion::pathPosition(double elapsed_s) const {
 }
 
 // The angular rate that makes the figure-eight's mean speed the configured one.
-double TargetMotion::figureEightOmega() const {
+double TargetMotion::figureEightOmega(const SimTargetConfig& config) {
   constexpr int kSteps = 720;
-  const double a = config_.width_mm / 2.0, b = config_.height_mm / 2.0;
+  const double a = config.width_mm / 2.0, b = config.height_mm / 2.0;
   double length = 0;
   for (int i = 0; i < kSteps; ++i) {
     const double u = 2 * M_PI * (i + 0.5) / kSteps;
     length += std::hypot(a * std::cos(u), 2 * b * std::cos(2 * u)) * (2 * M_PI / kSteps);
   }
-  return length > 0 ? 2 * M_PI * config_.speed_mm_s / length : 0;
+  return length > 0 ? 2 * M_PI * config.speed_mm_s / length : 0;
 }
 
 cv::Vec3d TargetMotion::walkPosition(double elapsed_s) const {

@@ -39,12 +39,13 @@ class TargetMotion {
   cv::Vec3d pathPosition(double elapsed_s) const;
   cv::Vec3d walkPosition(double elapsed_s) const;
   void extendWalkTo(double elapsed_s) const;
-  double figureEightOmega() const;
+  static double figureEightOmega(const SimTargetConfig& config);
 
   mutable std::mutex mutex_;
   SimTargetConfig config_;
   unsigned seed_;
   double start_time_s_;
+  double figure_eight_omega_;  // rad/s, from the path's length and speed
   mutable std::vector<Waypoint> walk_;  // grown lazily; deterministic from the seed
   mutable std::mt19937 walk_rng_;
 };

@@ -1,0 +1,125 @@
+// Wiring of the simulated rig: clock, servos with the profile's deadband, renderer with the
+// profile's FoV, cameras that see the physical angles, and the ground truth for /api/sim.
+#include "vergence/sim/simulated_rig.hpp"
+
+#include <filesystem>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "vergence/geometry/joint_mapping.hpp"
+
+namespace vergence::sim {
+
+namespace {
+
+std::string cascadePath(const DetectorConfig& detector) {
+  if (detector.cascade.find('/') != std::string::npos) return detector.cascade;
+  return std::string(VERGENCE_CASCADE_DIR) + "/" + detector.cascade;
+}
+
+FaceBillboard makeFace(const Config& config) {
+  const std::string path = faceImagePath(config.sim);
+  if (std::filesystem::path(path).filename() == "astronaut-head.png") {
+    return FaceBillboard::astronautHead(path, config.sim.face_width_mm);
+  }
+  const cv::Mat photo = cv::imread(path, cv::IMREAD_COLOR);
+  if (photo.empty()) throw std::runtime_error("sim.face_image: cannot read " + path);
+  return FaceBillboard(photo, FaceBillboard::measureAnchor(photo, cascadePath(config.detector)),
+                       config.sim.face_width_mm);
+}
+
+std::shared_ptr<const SceneRenderer> makeRenderer(const Config& config, const ErrorProfile& profile) {
+  const CamerasConfig& c = config.cameras;
+  const auto eye = [&](geometry::Eye e) {
+    return geometry::CameraModel::fromFov(c.width, c.height, profile.trueHfovDeg(c.hfov_deg, e));
+  };
+  return std::make_shared<const SceneRenderer>(Scene::room(config.sim.seed), makeFace(config),
+                                               config.rig.baseline_mm,
+                                               std::array{eye(geometry::Eye::Left), eye(geometry::Eye::Right)});
+}
+
+// The Maestro's channels from the joints, with the deadband the profile says the horns have.
+std::vector<ServoPhysicsParams> channelPhysics(const ServosConfig& servos, const ErrorProfile& profile) {
+  std::vector<ServoPhysicsParams> channels = SimulatedServoController::channelParams(servos);
+  for (Joint joint : kAllJoints) {
+    channels[static_cast<std::size_t>(servos.joint(joint).channel)].deadband_qus =
+        profile.deadband_qus[static_cast<int>(joint)];
+  }
+  return channels;
+}
+
+}  // namespace
+
+std::string faceImagePath(const SimConfig& sim) {
+  if (!sim.face_image.empty()) return sim.face_image;
+  return (std::filesystem::path(VERGENCE_SOURCE_WEB_DIR).parent_path() / "tests/data/astronaut-head.png").string();
+}
+
+SimulatedRig::SimulatedRig(const Config& config)
+    : config_(config), profile_(ErrorProfile::fromConfig(config)) {
+  if (config.sim.realtime) {
+    steady_clock_ = std::make_unique<rig::SteadyClock>();
+    clock_ = steady_clock_.get();
+  } else {
+    simulated_clock_ = std::make_unique<rig::SimulatedClock>();
+    clock_ = simulated_clock_.get();
+  }
+  servos_ = std::make_unique<SimulatedServoController>(config.servos, *clock_,
+                                                       channelPhysics(config.servos, profile_));
+  target_ = std::make_unique<TargetMotion>(config.sim.target, config.sim.seed, clock_->now());
+  renderer_ = makeRenderer(config, profile_);
+  const SimulatedCameraSettings settings{config.cameras.fps, profile_.blur_sigma,
+                                         profile_.noise_sigma, profile_.latency_frames,
+                                         config.sim.seed};
+  const auto world = [this](double time_s) {
+    return WorldState{physicalAngles(time_s), target_->position(time_s)};
+  };
+  cameras_ = std::make_unique<SimulatedStereoCamera>(settings, renderer_, world, *clock_,
+                                                     simulated_clock_.get());
+}
+
+SimulatedRig::~SimulatedRig() { cameras_.reset(); }  // stop rendering before anything it reads goes
+
+geometry::HeadAngles SimulatedRig::physicalAngles(double time_s) const {
+  std::array<double, 4> horns{};
+  for (Joint joint : kAllJoints) {
+    horns[static_cast<int>(joint)] =
+        servos_->maestro().hornPositionAt(config_.servos.joint(joint).channel, time_s);
+  }
+  return profile_.physicalAngles(config_.servos, horns);
+}
+
+geometry::HeadAngles SimulatedRig::commandedAngles() const {
+  const auto angle = [&](Joint joint) {
+    const JointConfig& j = config_.servos.joint(joint);
+    const int pulse = servos_->maestro().pulsePosition(j.channel);
+    // Pulses off command no angle; report the joint as at neutral rather than a wild number.
+    return pulse == 0 ? 0.0 : geometry::positionToAngle(j, pulse);
+  };
+  return {angle(Joint::Pan), angle(Joint::Tilt), angle(Joint::Left), angle(Joint::Right)};
+}
+
+rig::SimulationState SimulatedRig::simulationState() const {
+  rig::SimulationState state;
+  state.time_s = clock_->now();
+  state.target_mm = target_->position(state.time_s);
+  state.physical = physicalAngles(state.time_s);
+  state.commanded = commandedAngles();
+  state.true_depth_mm = renderer_->head().depthOf(state.physical, state.target_mm);
+  state.motion = TargetMotion::motionName(target_->config().motion);
+  state.profile = profile_.name;
+  return state;
+}
+
+void SimulatedRig::placeTarget(const cv::Vec3d& position_mm) { target_->place(position_mm); }
+
+void SimulatedRig::setTargetMotion(const SimTargetConfig& motion) {
+  target_->setMotion(motion, clock_->now());
+}
+
+std::unique_ptr<SimulatedRig> makeSimulatedRig(const Config& config) {
+  return std::make_unique<SimulatedRig>(config);
+}
+
+}  // namespace vergence::sim
