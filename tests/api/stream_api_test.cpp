@@ -1,5 +1,6 @@
 // MJPEG streams, snapshots, the mjpg-streamer URLs and Server-Sent Events over loopback; the
 // streams also read by OpenCV's VideoCapture (FFmpeg backend), several clients at once.
+#include <set>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -110,9 +111,14 @@ TEST_F(StreamApi, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
     for (auto& read : reads) clients.emplace_back([&] { read = readMjpeg(port(), "/stream/right.mjpg?quality=61", 8); });
   }
   const hub::HubStats after = app_->hub().stats();
-  for (const auto& read : reads) ASSERT_EQ(read.parts.size(), 8u) << read.error;
-  // Four clients took 32 parts between them, yet no frame was encoded twice for these options.
-  EXPECT_LE(after.encodes - before.encodes, after.published - before.published + 1);
+  std::set<double> distinct_frames;
+  for (const auto& read : reads) {
+    ASSERT_EQ(read.parts.size(), 8u) << read.error;
+    for (const auto& part : read.parts) distinct_frames.insert(*part.timestamp);
+  }
+  // Four clients took 32 parts between them, yet each frame was encoded once for these options.
+  EXPECT_LT(distinct_frames.size(), 32u);
+  EXPECT_LE(after.encodes - before.encodes, distinct_frames.size());
 }
 
 TEST_F(StreamApi, EventsCarryOneStatusPerCycle) {
