@@ -13,6 +13,10 @@ namespace vergence::sim {
 
 using maestro::Command;
 
+namespace {
+constexpr int kMicroMaestroChannels = 6;
+}  // namespace
+
 SimulatedMaestro::SimulatedMaestro(const rig::Clock& clock, std::vector<ServoPhysicsParams> channels,
                                    int device_number)
     : clock_(clock), device_number_(device_number) {
@@ -47,6 +51,8 @@ void SimulatedMaestro::executeLocked(const maestro::DecodedCommand& command, std
       return;
     }
     case Command::SetMultipleTargets:
+      // Six channels is the Micro Maestro, which does not have this command.
+      if (channelCount() == kMicroMaestroChannels) return protocolError();
       if (!validChannel(command.channel + static_cast<int>(command.values.size()) - 1)) return protocolError();
       for (std::size_t i = 0; i < command.values.size(); ++i)
         setTargetLocked(command.channel + static_cast<int>(i), command.values[i]);

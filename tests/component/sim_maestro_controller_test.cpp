@@ -71,6 +71,14 @@ TEST(SimMaestro, SplitPacketsAndSetMultipleTargets) {
   EXPECT_EQ(maestro.pulsePosition(4), 7000);
 }
 
+TEST(SimMaestro, MicroMaestroRefusesSetMultipleTargets) {
+  rig::SimulatedClock clock;
+  SimulatedMaestro maestro(clock, std::vector<ServoPhysicsParams>(6));
+  maestro.receive(maestro::encodeSetMultipleTargets({}, 0, std::vector<int>{7000, 7000}));
+  EXPECT_EQ(maestro.pulsePosition(0), 5984);
+  EXPECT_EQ(maestro.receive(Bytes{0xA1}), (Bytes{0x10, 0x00}));  // serial protocol error
+}
+
 TEST(SimMaestro, ProtocolErrorsAreReportedByGetErrorsAndThenCleared) {
   rig::SimulatedClock clock;
   SimulatedMaestro maestro(clock, std::vector<ServoPhysicsParams>(6));

@@ -17,7 +17,9 @@ namespace vergence::sim {
 
 class SimulatedMaestro {
  public:
-  // One entry per channel (a Micro Maestro has 6). Physics start at clock.now().
+  // One entry per channel. Six channels make it a Micro Maestro, which (like the real one)
+  // refuses Set Multiple Targets as a protocol error; 12, 18 or 24 make a Mini Maestro.
+  // Physics start at clock.now().
   SimulatedMaestro(const rig::Clock& clock, std::vector<ServoPhysicsParams> channels,
                    int device_number = 12);
 
@@ -25,8 +27,9 @@ class SimulatedMaestro {
   std::vector<std::uint8_t> receive(std::span<const std::uint8_t> bytes);
 
   int channelCount() const { return static_cast<int>(channels_.size()); }
-  // At clock.now(); hornPositionAt for an explicit time (an exposure time, say); an earlier
-  // time than the simulation has reached answers the current state.
+  // At clock.now(); hornPositionAt for an explicit time (an exposure time, say). Time only
+  // moves forward: an earlier time than the simulation has reached answers the current state,
+  // and a later one moves the simulation on (commands after it take effect from there).
   double hornPosition(int channel) const;
   double hornPositionAt(int channel, double time_s) const;
   int pulsePosition(int channel) const;   // what Get Position answers
