@@ -1,0 +1,70 @@
+// One real camera through OpenCV: a V4L2 device (index or path), an IP camera URL (MJPEG over
+// HTTP, RTSP) or a video file (looped). Read on its own thread that keeps only the newest
+// frame, so a slow consumer never builds up latency; a source that fails is reported and
+// reopened with backoff.
+#pragma once
+
+#include <condition_variable>
+#include <mutex>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <thread>
+
+#include <opencv2/videoio.hpp>
+
+#include "vergence/rig/clock.hpp"
+#include "vergence/rig/stereo_camera.hpp"
+
+namespace vergence::rig {
+
+enum class SourceKind { DeviceIndex, DevicePath, Url, File };
+
+struct CameraRequest {
+  std::string source;
+  int width = 640;
+  int height = 480;
+  double fps = 30;
+};
+
+struct BackoffPolicy {
+  double initial_s = 0.25;
+  double max_s = 5.0;
+};
+
+SourceKind classifySource(const std::string& source);
+
+class OpenCvCamera {
+ public:
+  OpenCvCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff = {});
+  ~OpenCvCamera();
+  OpenCvCamera(const OpenCvCamera&) = delete;
+  OpenCvCamera& operator=(const OpenCvCamera&) = delete;
+
+  // The newest frame with a sequence above `after`, waiting up to `timeout_s` for one.
+  std::optional<Frame> newerThan(std::uint64_t after, double timeout_s);
+  CameraState state() const;
+
+ private:
+  void run(std::stop_token stop);
+  bool open();
+  void failed(const std::string& why);
+  void publish(cv::Mat image, double timestamp);
+
+  CameraRequest request_;
+  SourceKind kind_;
+  const Clock& clock_;
+  BackoffPolicy backoff_;
+  cv::VideoCapture capture_;  // only the reader thread touches it
+
+  mutable std::mutex mutex_;
+  std::condition_variable_any arrived_;
+  std::optional<Frame> newest_;
+  std::uint64_t taken_ = 0;  // highest sequence handed out, to count dropped frames
+  CameraState state_;
+  double rate_window_start_ = 0;
+  std::uint64_t rate_window_frames_ = 0;
+  std::jthread thread_;  // last: it uses everything above
+};
+
+}  // namespace vergence::rig

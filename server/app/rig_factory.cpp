@@ -1,0 +1,18 @@
+// The one place that turns the configuration into a simulated or a hardware rig.
+#include "vergence/app/rig_factory.hpp"
+
+#include <stdexcept>
+
+#include "vergence/app/hardware_rig.hpp"
+#include "vergence/sim/simulated_rig.hpp"
+
+namespace vergence::app {
+
+std::unique_ptr<rig::Rig> makeRig(const Config& config) {
+  // Simulated cameras render from the simulated servos, so they come as one rig; the loader
+  // has already refused simulated cameras with a real Maestro.
+  if (config.simulatedCameras()) return sim::makeSimulatedRig(config);
+  return std::make_unique<HardwareRig>(config);
+}
+
+}  // namespace vergence::app

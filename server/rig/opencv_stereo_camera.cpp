@@ -1,0 +1,38 @@
+// Two OpenCV cameras paired by arrival.
+#include "vergence/rig/opencv_stereo_camera.hpp"
+
+#include <cmath>
+
+namespace vergence::rig {
+
+OpenCvStereoCamera::OpenCvStereoCamera(const CamerasConfig& config, const Clock& clock, BackoffPolicy backoff)
+    : clock_(clock), width_(config.width), height_(config.height) {
+  left_ = std::make_unique<OpenCvCamera>(CameraRequest{config.left, config.width, config.height, config.fps}, clock, backoff);
+  right_ = std::make_unique<OpenCvCamera>(CameraRequest{config.right, config.width, config.height, config.fps}, clock, backoff);
+}
+
+std::optional<StereoFrame> OpenCvStereoCamera::next(double timeout_s) {
+  const double deadline = clock_.now() + timeout_s;
+  // Both eyes wait on their own reader; whichever arrives second completes the pair.
+  auto left = left_->newerThan(last_left_, timeout_s);
+  if (!left) return std::nullopt;
+  auto right = right_->newerThan(last_right_, std::max(0.0, deadline - clock_.now()));
+  if (!right) return std::nullopt;
+  last_left_ = left->sequence;
+  last_right_ = right->sequence;
+  StereoFrame pair{std::move(*left), std::move(*right)};
+  std::lock_guard lock(mutex_);
+  last_skew_s_ = pair.skewS();
+  return pair;
+}
+
+StereoCameraStatus OpenCvStereoCamera::status() const {
+  StereoCameraStatus status;
+  status.left = left_->state();
+  status.right = right_->state();
+  std::lock_guard lock(mutex_);
+  status.last_skew_s = last_skew_s_;
+  return status;
+}
+
+}  // namespace vergence::rig
