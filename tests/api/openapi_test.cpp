@@ -89,7 +89,9 @@ TEST_F(OpenApi, EveryDocumentedOperationAnswers) {
       EXPECT_NE(status, 404) << upper << " " << url;
       EXPECT_NE(status, 405) << upper << " " << url;
       // A 5xx only where the operation documents it (fixate without a face: 503).
-      if (status >= 500) EXPECT_TRUE(operation["responses"].contains(std::to_string(status))) << upper << " " << url << " " << status;
+      if (status >= 500) {
+        EXPECT_TRUE(operation["responses"].contains(std::to_string(status))) << upper << " " << url << " " << status;
+      }
       EXPECT_GT(status, 0) << upper << " " << url;
       ++checked;
     }

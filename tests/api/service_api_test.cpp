@@ -63,6 +63,7 @@ TEST_F(ServiceApi, ConfigPatchIsValidatedLikeTheFile) {
 }
 
 TEST_F(ServiceApi, HealthIsOkOrDegradedWithReasons) {
+  ASSERT_TRUE(waitForStatus(port(), [](const json& s) { return s["loop_hz"].get<double>() > 0; }));
   const JsonReply reply = request(port(), "GET", "/api/health");
   ASSERT_EQ(reply.status, 200) << reply.raw;
   const std::string state = reply.body["state"];
@@ -73,6 +74,7 @@ TEST_F(ServiceApi, HealthIsOkOrDegradedWithReasons) {
 }
 
 TEST_F(ServiceApi, MetricsArePrometheusText) {
+  ASSERT_EQ(request(port(), "GET", "/api/status").status, 200);  // so a 200 has been counted
   const JsonReply reply = request(port(), "GET", "/metrics");
   ASSERT_EQ(reply.status, 200);
   EXPECT_EQ(reply.headers.find("Content-Type")->second.rfind("text/plain", 0), 0u);

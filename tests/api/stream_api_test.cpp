@@ -116,9 +116,10 @@ TEST_F(StreamApi, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
     ASSERT_EQ(read.parts.size(), 8u) << read.error;
     for (const auto& part : read.parts) distinct_frames.insert(*part.timestamp);
   }
-  // Four clients took 32 parts between them, yet each frame was encoded once for these options.
+  // Four clients took 32 parts between them, yet each frame was encoded once for these options
+  // (plus at most one per client for a frame its server side took after the client hung up).
   EXPECT_LT(distinct_frames.size(), 32u);
-  EXPECT_LE(after.encodes - before.encodes, distinct_frames.size());
+  EXPECT_LE(after.encodes - before.encodes, distinct_frames.size() + reads.size());
 }
 
 TEST_F(StreamApi, EventsCarryOneStatusPerCycle) {
