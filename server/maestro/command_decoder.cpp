@@ -5,7 +5,9 @@
 namespace vergence::maestro {
 namespace {
 
-bool isCommandByte(std::uint8_t byte) { return (byte & 0x80) != 0; }
+bool isCommandByte(std::uint8_t byte) {
+  return (byte & 0x80) != 0;
+}
 
 bool knownCommand(std::uint8_t byte) {
   switch (static_cast<Command>(byte)) {
@@ -22,7 +24,9 @@ bool knownCommand(std::uint8_t byte) {
   return false;
 }
 
-int fourteenBit(std::uint8_t low, std::uint8_t high) { return (low & 0x7F) | ((high & 0x7F) << 7); }
+int fourteenBit(std::uint8_t low, std::uint8_t high) {
+  return (low & 0x7F) | ((high & 0x7F) << 7);
+}
 
 }  // namespace
 

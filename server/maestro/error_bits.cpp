@@ -5,15 +5,24 @@ namespace vergence::maestro {
 
 const char* errorBitName(ErrorBit bit) {
   switch (bit) {
-    case ErrorBit::SerialSignal: return "serial_signal";
-    case ErrorBit::SerialOverrun: return "serial_overrun";
-    case ErrorBit::SerialRxBufferFull: return "serial_rx_buffer_full";
-    case ErrorBit::SerialCrc: return "serial_crc";
-    case ErrorBit::SerialProtocol: return "serial_protocol";
-    case ErrorBit::SerialTimeout: return "serial_timeout";
-    case ErrorBit::ScriptStack: return "script_stack";
-    case ErrorBit::ScriptCallStack: return "script_call_stack";
-    case ErrorBit::ScriptProgramCounter: return "script_program_counter";
+    case ErrorBit::SerialSignal:
+      return "serial_signal";
+    case ErrorBit::SerialOverrun:
+      return "serial_overrun";
+    case ErrorBit::SerialRxBufferFull:
+      return "serial_rx_buffer_full";
+    case ErrorBit::SerialCrc:
+      return "serial_crc";
+    case ErrorBit::SerialProtocol:
+      return "serial_protocol";
+    case ErrorBit::SerialTimeout:
+      return "serial_timeout";
+    case ErrorBit::ScriptStack:
+      return "script_stack";
+    case ErrorBit::ScriptCallStack:
+      return "script_call_stack";
+    case ErrorBit::ScriptProgramCounter:
+      return "script_program_counter";
   }
   return "unknown";
 }

@@ -16,7 +16,10 @@ constexpr double kSettleMarginS = 0.1;
 
 MaestroServoController::MaestroServoController(const ServosConfig& config, const rig::Clock& clock,
                                                ReconnectPolicy policy)
-    : config_(config), framing_(framingOf(config)), clock_(clock), policy_(policy),
+    : config_(config),
+      framing_(framingOf(config)),
+      clock_(clock),
+      policy_(policy),
       backoff_s_(policy.initial_backoff_s) {
   status_.device = config.device;
   std::lock_guard lock(io_mutex_);
@@ -82,7 +85,8 @@ bool MaestroServoController::sendLocked(const Bytes& bytes) {
   return true;
 }
 
-std::optional<Bytes> MaestroServoController::queryLocked(const Bytes& bytes, std::size_t reply_size) {
+std::optional<Bytes> MaestroServoController::queryLocked(const Bytes& bytes,
+                                                         std::size_t reply_size) {
   if (!ensureOpenLocked() || !sendLocked(bytes)) return std::nullopt;
   try {
     Bytes reply = port_->readExact(reply_size, config_.read_timeout_ms);
@@ -109,11 +113,14 @@ bool MaestroServoController::setTargets(const rig::JointPositions& targets_qus) 
   return sendLocked(encodeTargets(config_, clamped));
 }
 
-bool MaestroServoController::relax() { return setTargets(rig::JointPositions{}); }
+bool MaestroServoController::relax() {
+  return setTargets(rig::JointPositions{});
+}
 
 std::optional<int> MaestroServoController::position(Joint joint) {
   std::lock_guard io(io_mutex_);
-  const auto reply = queryLocked(encodeGetPosition(framing_, config_.joint(joint).channel), kPositionReplyBytes);
+  const auto reply =
+      queryLocked(encodeGetPosition(framing_, config_.joint(joint).channel), kPositionReplyBytes);
   if (!reply) return std::nullopt;
   return decodePosition((*reply)[0], (*reply)[1]);
 }
@@ -182,7 +189,8 @@ void MaestroServoController::moveToNeutralAndWait() {
     });
   };
   // Bounded by count too: a simulated clock does not move while we wait on it.
-  for (int polls = 0; !arrived() && clock_.now() < deadline && polls < kMaxNeutralWaitS / kPollPeriodS; ++polls)
+  for (int polls = 0;
+       !arrived() && clock_.now() < deadline && polls < kMaxNeutralWaitS / kPollPeriodS; ++polls)
     clock_.sleepUntil(clock_.now() + kPollPeriodS);
   clock_.sleepUntil(std::min(deadline, clock_.now() + horn_travel_s + kSettleMarginS));
 }

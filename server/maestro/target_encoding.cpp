@@ -10,7 +10,9 @@
 
 namespace vergence::maestro {
 
-Framing framingOf(const ServosConfig& config) { return Framing{config.protocol, config.device_number}; }
+Framing framingOf(const ServosConfig& config) {
+  return Framing{config.protocol, config.device_number};
+}
 
 int clampTarget(const JointConfig& joint, int target_qus) {
   if (target_qus == 0) return 0;
@@ -34,9 +36,12 @@ Bytes encodeTargets(const ServosConfig& config, const rig::JointPositions& clamp
   std::sort(by_channel.begin(), by_channel.end());
 
   Bytes bytes;
-  auto append = [&bytes](const Bytes& command) { bytes.insert(bytes.end(), command.begin(), command.end()); };
+  auto append = [&bytes](const Bytes& command) {
+    bytes.insert(bytes.end(), command.begin(), command.end());
+  };
   if (!hasSetMultipleTargets(config.model)) {
-    for (const auto& [channel, target] : by_channel) append(encodeSetTarget(framing, channel, target));
+    for (const auto& [channel, target] : by_channel)
+      append(encodeSetTarget(framing, channel, target));
     return bytes;
   }
   // Runs of contiguous channels go in one Set Multiple Targets; a lone channel in Set Target.
@@ -61,8 +66,10 @@ Bytes encodeLimits(const ServosConfig& config) {
   Bytes bytes;
   for (Joint joint : kAllJoints) {
     const JointConfig& j = config.joint(joint);
-    const Bytes speed = encodeSetSpeed(framing, j.channel, speedUnits(j.speed_deg_s, j.qus_per_degree));
-    const Bytes accel = encodeSetAcceleration(framing, j.channel, accelerationUnits(j.accel_deg_s2, j.qus_per_degree));
+    const Bytes speed =
+        encodeSetSpeed(framing, j.channel, speedUnits(j.speed_deg_s, j.qus_per_degree));
+    const Bytes accel = encodeSetAcceleration(framing, j.channel,
+                                              accelerationUnits(j.accel_deg_s2, j.qus_per_degree));
     bytes.insert(bytes.end(), speed.begin(), speed.end());
     bytes.insert(bytes.end(), accel.begin(), accel.end());
   }

@@ -24,7 +24,11 @@ int accelerationUnits(double accel_deg_s2, double qus_per_degree) {
   return static_cast<int>(std::clamp(units, 1.0, 255.0));
 }
 
-double speedQusPerSecond(int speed_units) { return speed_units * kQusPerSecondPerSpeedUnit; }
-double accelerationQusPerSecond2(int accel_units) { return accel_units * kQusPerSecond2PerAccelUnit; }
+double speedQusPerSecond(int speed_units) {
+  return speed_units * kQusPerSecondPerSpeedUnit;
+}
+double accelerationQusPerSecond2(int accel_units) {
+  return accel_units * kQusPerSecond2PerAccelUnit;
+}
 
 }  // namespace vergence::maestro

@@ -8,7 +8,9 @@
 
 namespace vergence::sim {
 namespace {
-double sign(double x) { return x < 0 ? -1.0 : 1.0; }
+double sign(double x) {
+  return x < 0 ? -1.0 : 1.0;
+}
 // An acceleration unit is 1 qus per 10 ms per 80 ms: per 10 ms update, 1/8 qus per update.
 constexpr double kUpdatesPerAccelPeriod = 8.0;
 }  // namespace
@@ -39,12 +41,20 @@ void ServoPhysics::setTarget(int target_qus) {
   }
 }
 
-void ServoPhysics::setSpeed(int speed_units) { speed_ = std::max(0, speed_units); }
-void ServoPhysics::setAcceleration(int accel_units) { accel_ = std::clamp(accel_units, 0, 255); }
+void ServoPhysics::setSpeed(int speed_units) {
+  speed_ = std::max(0, speed_units);
+}
+void ServoPhysics::setAcceleration(int accel_units) {
+  accel_ = std::clamp(accel_units, 0, 255);
+}
 
-int ServoPhysics::pulse() const { return static_cast<int>(std::lround(pulse_qus_)); }
+int ServoPhysics::pulse() const {
+  return static_cast<int>(std::lround(pulse_qus_));
+}
 
-bool ServoPhysics::pulseMoving() const { return target_qus_ != 0 && pulse_qus_ != target_qus_; }
+bool ServoPhysics::pulseMoving() const {
+  return target_qus_ != 0 && pulse_qus_ != target_qus_;
+}
 
 void ServoPhysics::advanceTo(double time_s) {
   while (time_s > time_s_) {

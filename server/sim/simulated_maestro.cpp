@@ -17,8 +17,8 @@ namespace {
 constexpr int kMicroMaestroChannels = 6;
 }  // namespace
 
-SimulatedMaestro::SimulatedMaestro(const rig::Clock& clock, std::vector<ServoPhysicsParams> channels,
-                                   int device_number)
+SimulatedMaestro::SimulatedMaestro(const rig::Clock& clock,
+                                   std::vector<ServoPhysicsParams> channels, int device_number)
     : clock_(clock), device_number_(device_number) {
   const double start = clock.now();
   channels_.reserve(channels.size());
@@ -30,22 +30,27 @@ std::vector<std::uint8_t> SimulatedMaestro::receive(std::span<const std::uint8_t
   advanceLocked(clock_.now());
   const std::uint64_t errors_before = decoder_.protocolErrors();
   const std::vector<maestro::DecodedCommand> commands = decoder_.feed(bytes);
-  if (decoder_.protocolErrors() != errors_before) errors_ |= maestro::errorMask(maestro::ErrorBit::SerialProtocol);
+  if (decoder_.protocolErrors() != errors_before)
+    errors_ |= maestro::errorMask(maestro::ErrorBit::SerialProtocol);
   std::vector<std::uint8_t> reply;
   for (const maestro::DecodedCommand& command : commands) executeLocked(command, reply);
   return reply;
 }
 
-void SimulatedMaestro::executeLocked(const maestro::DecodedCommand& command, std::vector<std::uint8_t>& reply) {
+void SimulatedMaestro::executeLocked(const maestro::DecodedCommand& command,
+                                     std::vector<std::uint8_t>& reply) {
   // The Pololu protocol addresses one device on a shared line; others stay silent.
   if (command.wire == maestro::Wire::Pololu && command.device_number != device_number_) return;
   ++commands_;
-  auto append = [&reply](const maestro::Bytes& bytes) { reply.insert(reply.end(), bytes.begin(), bytes.end()); };
+  auto append = [&reply](const maestro::Bytes& bytes) {
+    reply.insert(reply.end(), bytes.begin(), bytes.end());
+  };
   auto protocolError = [this] { errors_ |= maestro::errorMask(maestro::ErrorBit::SerialProtocol); };
   switch (command.command) {
     case Command::SetTarget: {
-      const int value = command.wire == maestro::Wire::MiniSsc ? maestro::miniSscToQus(command.values[0])
-                                                             : command.values[0];
+      const int value = command.wire == maestro::Wire::MiniSsc
+                            ? maestro::miniSscToQus(command.values[0])
+                            : command.values[0];
       if (!validChannel(command.channel)) return protocolError();
       setTargetLocked(command.channel, value);
       return;
@@ -53,7 +58,8 @@ void SimulatedMaestro::executeLocked(const maestro::DecodedCommand& command, std
     case Command::SetMultipleTargets:
       // Six channels is the Micro Maestro, which does not have this command.
       if (channelCount() == kMicroMaestroChannels) return protocolError();
-      if (!validChannel(command.channel + static_cast<int>(command.values.size()) - 1)) return protocolError();
+      if (!validChannel(command.channel + static_cast<int>(command.values.size()) - 1))
+        return protocolError();
       for (std::size_t i = 0; i < command.values.size(); ++i)
         setTargetLocked(command.channel + static_cast<int>(i), command.values[i]);
       return;
@@ -70,8 +76,9 @@ void SimulatedMaestro::executeLocked(const maestro::DecodedCommand& command, std
       append(maestro::encodePositionReply(channels_[command.channel].pulse()));
       return;
     case Command::GetMovingState:
-      append(maestro::encodeMovingReply(std::any_of(channels_.begin(), channels_.end(),
-                                                    [](const ServoPhysics& c) { return c.pulseMoving(); })));
+      append(maestro::encodeMovingReply(
+          std::any_of(channels_.begin(), channels_.end(),
+                      [](const ServoPhysics& c) { return c.pulseMoving(); })));
       return;
     case Command::GetErrors:
       append(maestro::encodeErrorsReply(errors_));
@@ -87,7 +94,9 @@ void SimulatedMaestro::executeLocked(const maestro::DecodedCommand& command, std
 // The Maestro clamps every target to the limits in its own settings; 0 turns the pulses off.
 void SimulatedMaestro::setTargetLocked(int channel, int target_qus) {
   ServoPhysics& physics = channels_[channel];
-  const int clamped = target_qus == 0 ? 0 : std::clamp(target_qus, physics.params().min_qus, physics.params().max_qus);
+  const int clamped =
+      target_qus == 0 ? 0
+                      : std::clamp(target_qus, physics.params().min_qus, physics.params().max_qus);
   physics.setTarget(clamped);
 }
 
@@ -95,9 +104,13 @@ void SimulatedMaestro::advanceLocked(double time_s) const {
   for (ServoPhysics& physics : channels_) physics.advanceTo(time_s);
 }
 
-bool SimulatedMaestro::validChannel(int channel) const { return channel >= 0 && channel < channelCount(); }
+bool SimulatedMaestro::validChannel(int channel) const {
+  return channel >= 0 && channel < channelCount();
+}
 
-double SimulatedMaestro::hornPosition(int channel) const { return hornPositionAt(channel, clock_.now()); }
+double SimulatedMaestro::hornPosition(int channel) const {
+  return hornPositionAt(channel, clock_.now());
+}
 
 double SimulatedMaestro::hornPositionAt(int channel, double time_s) const {
   std::lock_guard lock(mutex_);
@@ -122,7 +135,8 @@ int SimulatedMaestro::target(int channel) const {
 bool SimulatedMaestro::moving() const {
   std::lock_guard lock(mutex_);
   advanceLocked(clock_.now());
-  return std::any_of(channels_.begin(), channels_.end(), [](const ServoPhysics& c) { return c.pulseMoving(); });
+  return std::any_of(channels_.begin(), channels_.end(),
+                     [](const ServoPhysics& c) { return c.pulseMoving(); });
 }
 
 bool SimulatedMaestro::hornMoving(int channel) const {

@@ -9,7 +9,8 @@
 
 namespace vergence::sim {
 
-std::vector<ServoPhysicsParams> SimulatedServoController::channelParams(const ServosConfig& config) {
+std::vector<ServoPhysicsParams> SimulatedServoController::channelParams(
+    const ServosConfig& config) {
   int count = maestro::channelCount(config.model);
   for (Joint joint : kAllJoints) count = std::max(count, config.joint(joint).channel + 1);
   std::vector<ServoPhysicsParams> channels(static_cast<std::size_t>(count));
@@ -25,11 +26,14 @@ std::vector<ServoPhysicsParams> SimulatedServoController::channelParams(const Se
   return channels;
 }
 
-SimulatedServoController::SimulatedServoController(const ServosConfig& config, const rig::Clock& clock,
-                                                   std::vector<ServoPhysicsParams> channels, bool dry_run)
+SimulatedServoController::SimulatedServoController(const ServosConfig& config,
+                                                   const rig::Clock& clock,
+                                                   std::vector<ServoPhysicsParams> channels,
+                                                   bool dry_run)
     : config_(config),
-      maestro_(std::make_unique<SimulatedMaestro>(clock, channels.empty() ? channelParams(config) : std::move(channels),
-                                                  config.device_number)) {
+      maestro_(std::make_unique<SimulatedMaestro>(
+          clock, channels.empty() ? channelParams(config) : std::move(channels),
+          config.device_number)) {
   status_.device = "sim";
   status_.connected = true;
   status_.dry_run = dry_run;
@@ -41,7 +45,8 @@ SimulatedServoController::SimulatedServoController(const ServosConfig& config, c
   transact(maestro::encodeLimits(config_));
 }
 
-std::vector<std::uint8_t> SimulatedServoController::transact(const std::vector<std::uint8_t>& bytes) {
+std::vector<std::uint8_t> SimulatedServoController::transact(
+    const std::vector<std::uint8_t>& bytes) {
   ++status_.commands_sent;
   return maestro_->receive(bytes);
 }
@@ -54,11 +59,14 @@ bool SimulatedServoController::setTargets(const rig::JointPositions& targets_qus
   return true;
 }
 
-bool SimulatedServoController::relax() { return setTargets(rig::JointPositions{}); }
+bool SimulatedServoController::relax() {
+  return setTargets(rig::JointPositions{});
+}
 
 std::optional<int> SimulatedServoController::position(Joint joint) {
   std::lock_guard lock(mutex_);
-  const auto reply = transact(maestro::encodeGetPosition(maestro::framingOf(config_), config_.joint(joint).channel));
+  const auto reply = transact(
+      maestro::encodeGetPosition(maestro::framingOf(config_), config_.joint(joint).channel));
   if (reply.size() != maestro::kPositionReplyBytes) return std::nullopt;
   return maestro::decodePosition(reply[0], reply[1]);
 }

@@ -1,15 +1,15 @@
 // vergence-sim-maestro: the simulated Maestro served on a pseudo-terminal, so the real termios
 // driver (or any Maestro client) can talk to it: `vergence-sim-maestro --link build/ttyVERGENCE`.
-#include <pty.h>
 #include <poll.h>
+#include <pty.h>
 #include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <csignal>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <string>
@@ -21,7 +21,9 @@
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
-void onSignal(int) { g_stop = 1; }
+void onSignal(int) {
+  g_stop = 1;
+}
 
 struct Options {
   std::string link;
@@ -50,11 +52,16 @@ bool parse(int argc, char** argv, Options& options) {
     }
     const std::string value = argv[++i];
     try {
-      if (arg == "--link") options.link = value;
-      else if (arg == "--channels") options.channels = std::stoi(value);
-      else if (arg == "--slew-deg-s") options.slew_deg_s = std::stod(value);
-      else if (arg == "--deadband-qus") options.deadband_qus = std::stod(value);
-      else if (arg == "--device-number") options.device_number = std::stoi(value);
+      if (arg == "--link")
+        options.link = value;
+      else if (arg == "--channels")
+        options.channels = std::stoi(value);
+      else if (arg == "--slew-deg-s")
+        options.slew_deg_s = std::stod(value);
+      else if (arg == "--deadband-qus")
+        options.deadband_qus = std::stod(value);
+      else if (arg == "--device-number")
+        options.device_number = std::stoi(value);
       else {
         std::cerr << "vergence-sim-maestro: unknown option " << arg << "\n" << kUsage;
         return false;
@@ -68,8 +75,10 @@ bool parse(int argc, char** argv, Options& options) {
     std::cerr << "vergence-sim-maestro: --link PATH is required\n" << kUsage;
     return false;
   }
-  if (options.channels < 1 || options.channels > 24 || options.slew_deg_s <= 0 || options.deadband_qus < 0) {
-    std::cerr << "vergence-sim-maestro: channels must be 1..24, slew positive, deadband not negative\n";
+  if (options.channels < 1 || options.channels > 24 || options.slew_deg_s <= 0 ||
+      options.deadband_qus < 0) {
+    std::cerr
+        << "vergence-sim-maestro: channels must be 1..24, slew positive, deadband not negative\n";
     return false;
   }
   return true;
@@ -91,13 +100,15 @@ bool makeLink(const std::string& target, const std::string& link) {
   struct stat st {};
   if (::lstat(link.c_str(), &st) == 0) {
     if (!S_ISLNK(st.st_mode)) {
-      std::cerr << "vergence-sim-maestro: " << link << " exists and is not a symlink; not replacing it\n";
+      std::cerr << "vergence-sim-maestro: " << link
+                << " exists and is not a symlink; not replacing it\n";
       return false;
     }
     ::unlink(link.c_str());
   }
   if (::symlink(target.c_str(), link.c_str()) != 0) {
-    std::cerr << "vergence-sim-maestro: cannot create " << link << ": " << std::strerror(errno) << "\n";
+    std::cerr << "vergence-sim-maestro: cannot create " << link << ": " << std::strerror(errno)
+              << "\n";
     return false;
   }
   return true;
@@ -115,7 +126,8 @@ void serve(int master, vergence::sim::SimulatedMaestro& maestro) {
       continue;
     }
     const auto reply = maestro.receive(std::span(buffer.data(), static_cast<std::size_t>(n)));
-    if (!reply.empty() && !writeAll(master, reply)) std::cerr << "vergence-sim-maestro: reply lost\n";
+    if (!reply.empty() && !writeAll(master, reply))
+      std::cerr << "vergence-sim-maestro: reply lost\n";
   }
 }
 
@@ -144,18 +156,20 @@ int main(int argc, char** argv) {
   params.slew_deg_s = options.slew_deg_s;
   params.deadband_qus = options.deadband_qus;
   vergence::rig::SteadyClock clock;
-  vergence::sim::SimulatedMaestro maestro(
-      clock, std::vector<vergence::sim::ServoPhysicsParams>(static_cast<std::size_t>(options.channels), params),
-      options.device_number);
+  vergence::sim::SimulatedMaestro maestro(clock,
+                                          std::vector<vergence::sim::ServoPhysicsParams>(
+                                              static_cast<std::size_t>(options.channels), params),
+                                          options.device_number);
 
-  std::cout << "vergence-sim-maestro: " << options.channels << " channels on " << options.link << " -> " << name
-            << std::endl;
+  std::cout << "vergence-sim-maestro: " << options.channels << " channels on " << options.link
+            << " -> " << name << std::endl;
   // The slave stays open here so the master never sees a hangup between clients.
   serve(master, maestro);
 
   ::unlink(options.link.c_str());
   ::close(slave);
   ::close(master);
-  std::cout << "vergence-sim-maestro: stopped, " << maestro.commandsReceived() << " commands served" << std::endl;
+  std::cout << "vergence-sim-maestro: stopped, " << maestro.commandsReceived() << " commands served"
+            << std::endl;
   return 0;
 }

@@ -19,13 +19,13 @@ class MaestroControllerTest : public ::testing::Test {
     for (Joint joint : kAllJoints) config.joint(joint).channel = static_cast<int>(joint);
     config.device = link.string();
     config.read_timeout_ms = 2000;
-    config.joint(Joint::Tilt).speed_deg_s = 100;     // 45 units
-    config.joint(Joint::Tilt).accel_deg_s2 = 1000;   // 36 units
+    config.joint(Joint::Tilt).speed_deg_s = 100;    // 45 units
+    config.joint(Joint::Tilt).accel_deg_s2 = 1000;  // 36 units
   }
   // Set Speed and Set Acceleration for channels 0..3, tilt limited.
   static Bytes limits() {
     return {0x87, 0, 0, 0, 0x89, 0, 0, 0, 0x87, 1, 45, 0, 0x89, 1, 36, 0,
-            0x87, 2, 0, 0, 0x89, 2, 0, 0, 0x87, 3, 0, 0, 0x89, 3, 0, 0};
+            0x87, 2, 0, 0, 0x89, 2, 0, 0, 0x87, 3, 0,  0, 0x89, 3, 0,  0};
   }
 
   TempDir dir;
@@ -42,7 +42,8 @@ TEST_F(MaestroControllerTest, SendsLimitsAtOpenThenClampedTargetsOnePerServo) {
   EXPECT_EQ(servos.status().device, link.string());
 
   EXPECT_TRUE(servos.setTargets({6000, 9000, 100, 0}));  // above max, below min, off
-  EXPECT_EQ(peer->take(16), (Bytes{0x84, 0, 0x70, 0x2E, 0x84, 1, 0x40, 0x3E, 0x84, 2, 0x00, 0x1F, 0x84, 3, 0, 0}));
+  EXPECT_EQ(peer->take(16),
+            (Bytes{0x84, 0, 0x70, 0x2E, 0x84, 1, 0x40, 0x3E, 0x84, 2, 0x00, 0x1F, 0x84, 3, 0, 0}));
   EXPECT_EQ(servos.lastTargets(), (rig::JointPositions{6000, 8000, 3968, 0}));
 }
 
@@ -53,7 +54,8 @@ TEST_F(MaestroControllerTest, MiniMaestroInPololuProtocolUsesSetMultipleTargets)
   MaestroServoController servos(config, clock);
   peer->take(4 * 2 * 6);  // the limits, six bytes each in the Pololu protocol
   servos.setTargets({6000, 6000, 6000, 6000});
-  EXPECT_EQ(peer->take(13), (Bytes{0xAA, 12, 0x1F, 4, 0, 0x70, 0x2E, 0x70, 0x2E, 0x70, 0x2E, 0x70, 0x2E}));
+  EXPECT_EQ(peer->take(13),
+            (Bytes{0xAA, 12, 0x1F, 4, 0, 0x70, 0x2E, 0x70, 0x2E, 0x70, 0x2E, 0x70, 0x2E}));
 }
 
 TEST_F(MaestroControllerTest, DecodesPositionMovingAndErrors) {
@@ -62,7 +64,7 @@ TEST_F(MaestroControllerTest, DecodesPositionMovingAndErrors) {
   peer->setPosition(2, 6000);
   EXPECT_EQ(servos.position(Joint::Left), 6000);  // 0x70 0x17, not the seed's 3056
   EXPECT_EQ(peer->take(2), (Bytes{0x90, 0x02}));
-  peer->setPosition(3, 3968);                      // 0x80 0x0F: a low byte with its top bit set
+  peer->setPosition(3, 3968);  // 0x80 0x0F: a low byte with its top bit set
   EXPECT_EQ(servos.position(Joint::Right), 3968);
   peer->setMoving(true);
   EXPECT_EQ(servos.moving(), true);
@@ -111,7 +113,8 @@ TEST_F(MaestroControllerTest, HangupThenReconnectThroughTheSamePathResendsEveryt
   EXPECT_TRUE(servos.setTargets({7200, 6000, 6000, 6000}));
   // The limits again, then the latest targets once (7200 = 0x20 0x38); nothing stale.
   Bytes expected = limits();
-  const Bytes latest{0x84, 0, 0x20, 0x38, 0x84, 1, 0x70, 0x2E, 0x84, 2, 0x70, 0x2E, 0x84, 3, 0x70, 0x2E};
+  const Bytes latest{0x84, 0, 0x20, 0x38, 0x84, 1, 0x70, 0x2E,
+                     0x84, 2, 0x70, 0x2E, 0x84, 3, 0x70, 0x2E};
   expected.insert(expected.end(), latest.begin(), latest.end());
   EXPECT_EQ(peer->take(expected.size()), expected);
   servos.position(Joint::Pan);  // a round trip: nothing else was queued behind those
@@ -138,7 +141,8 @@ TEST_F(MaestroControllerTest, StartsWithoutTheDeviceAndBacksOff) {
   clock.advance(1.0);
   EXPECT_TRUE(servos.setTargets({6000, 6000, 6000, 6000}));
   EXPECT_EQ(servos.status().reconnects, 0u);  // a first connection is not a reconnection
-  EXPECT_EQ(peer->take(limits().size() + 16).size(), limits().size() + 16);  // limits, then the targets
+  EXPECT_EQ(peer->take(limits().size() + 16).size(),
+            limits().size() + 16);  // limits, then the targets
   servos.position(Joint::Pan);
   EXPECT_EQ(peer->received(), (Bytes{0x90, 0}));
 }
@@ -160,11 +164,14 @@ TEST_F(MaestroControllerTest, OnExitNeutralGoesToNeutralWaitsThenRelaxes) {
   servos.applyOnExit();
   const Bytes sent = peer->waitForBytes(16 + 8 + 16);
   // neutral 5984 = 0x60 0x2E on every channel, then Get Position on each, then off
-  const Bytes neutral{0x84, 0, 0x60, 0x2E, 0x84, 1, 0x60, 0x2E, 0x84, 2, 0x60, 0x2E, 0x84, 3, 0x60, 0x2E};
+  const Bytes neutral{0x84, 0, 0x60, 0x2E, 0x84, 1, 0x60, 0x2E,
+                      0x84, 2, 0x60, 0x2E, 0x84, 3, 0x60, 0x2E};
   ASSERT_GE(sent.size(), 40u);
   EXPECT_EQ(Bytes(sent.begin(), sent.begin() + 16), neutral);
-  EXPECT_EQ(Bytes(sent.begin() + 16, sent.begin() + 24), (Bytes{0x90, 0, 0x90, 1, 0x90, 2, 0x90, 3}));
-  EXPECT_EQ(Bytes(sent.end() - 16, sent.end()), (Bytes{0x84, 0, 0, 0, 0x84, 1, 0, 0, 0x84, 2, 0, 0, 0x84, 3, 0, 0}));
+  EXPECT_EQ(Bytes(sent.begin() + 16, sent.begin() + 24),
+            (Bytes{0x90, 0, 0x90, 1, 0x90, 2, 0x90, 3}));
+  EXPECT_EQ(Bytes(sent.end() - 16, sent.end()),
+            (Bytes{0x84, 0, 0, 0, 0x84, 1, 0, 0, 0x84, 2, 0, 0, 0x84, 3, 0, 0}));
 }
 
 TEST_F(MaestroControllerTest, OnExitHoldSendsNothing) {

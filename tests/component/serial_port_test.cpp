@@ -1,11 +1,11 @@
 // The termios serial port over a pseudo-terminal: exact bytes, raw mode and its restoration,
 // exclusive use, a silent device timing out instead of hanging, and a hangup.
-#include <gtest/gtest.h>
+#include "vergence/maestro/serial_port.hpp"
 
+#include <gtest/gtest.h>
 #include <termios.h>
 
 #include "component/serial_pty_peer.hpp"
-#include "vergence/maestro/serial_port.hpp"
 
 namespace vergence::maestro {
 namespace {

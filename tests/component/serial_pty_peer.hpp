@@ -3,8 +3,8 @@
 // and can hang up, as an unplugged USB device does.
 #pragma once
 
-#include <pty.h>
 #include <poll.h>
+#include <pty.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -29,7 +29,8 @@ class PtyPeer {
   // Creates the pty and points `link` (replacing an old link) at its slave side.
   explicit PtyPeer(const std::filesystem::path& link) : link_(link) {
     char name[256] = {};
-    if (::openpty(&master_, &slave_, name, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+    if (::openpty(&master_, &slave_, name, nullptr, nullptr) != 0)
+      throw std::runtime_error("openpty failed");
     slave_name_ = name;
     std::filesystem::remove(link_);
     std::filesystem::create_symlink(slave_name_, link_);
@@ -102,7 +103,8 @@ class PtyPeer {
       {
         std::lock_guard lock(mutex_);
         received_.insert(received_.end(), buffer.begin(), buffer.begin() + n);
-        for (const auto& command : decoder_.feed(std::span(buffer.data(), static_cast<std::size_t>(n))))
+        for (const auto& command :
+             decoder_.feed(std::span(buffer.data(), static_cast<std::size_t>(n))))
           answer(command, reply);
       }
       cv_.notify_all();
@@ -112,13 +114,17 @@ class PtyPeer {
 
   // Like an instant Maestro: a position is the last target unless a test set one.
   void answer(const maestro::DecodedCommand& command, std::vector<std::uint8_t>& reply) {
-    auto append = [&reply](const maestro::Bytes& b) { reply.insert(reply.end(), b.begin(), b.end()); };
+    auto append = [&reply](const maestro::Bytes& b) {
+      reply.insert(reply.end(), b.begin(), b.end());
+    };
     using maestro::Command;
     if (command.command == Command::SetTarget) positions_[command.channel] = command.values[0];
     if (command.command == Command::SetMultipleTargets)
-      for (std::size_t i = 0; i < command.values.size(); ++i) positions_[command.channel + i] = command.values[i];
+      for (std::size_t i = 0; i < command.values.size(); ++i)
+        positions_[command.channel + i] = command.values[i];
     if (silent_) return;
-    if (command.command == Command::GetPosition) append(maestro::encodePositionReply(positions_[command.channel]));
+    if (command.command == Command::GetPosition)
+      append(maestro::encodePositionReply(positions_[command.channel]));
     if (command.command == Command::GetMovingState) append(maestro::encodeMovingReply(moving_));
     if (command.command == Command::GetErrors) append(maestro::encodeErrorsReply(errors_));
   }
@@ -141,7 +147,8 @@ class PtyPeer {
 class TempDir {
  public:
   TempDir() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "vergence-test-XXXXXX").string();
+    std::string pattern =
+        (std::filesystem::temp_directory_path() / "vergence-test-XXXXXX").string();
     if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
     path_ = pattern;
   }

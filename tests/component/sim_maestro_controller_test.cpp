@@ -28,7 +28,7 @@ TEST(SimMaestro, AnswersGetPositionWithThePulseNotTheHorn) {
   EXPECT_DOUBLE_EQ(maestro.hornPosition(2), 6000);  // 16 qus take the horn 0.7 ms
   EXPECT_EQ(maestro.receive(Bytes{0x84, 0x02, 0x40, 0x3E}).size(), 0u);  // 8000
   clock.advance(0.05);
-  EXPECT_EQ(maestro.receive(Bytes{0x90, 0x02}), (Bytes{0x40, 0x1F}));   // the pulse is there...
+  EXPECT_EQ(maestro.receive(Bytes{0x90, 0x02}), (Bytes{0x40, 0x1F}));    // the pulse is there...
   EXPECT_NEAR(maestro.hornPosition(2), 6000 + 500 * 44.8 * 0.05, 1e-6);  // ...the horn is halfway
   EXPECT_EQ(maestro.pulsePosition(2), 8000);
   clock.advance(0.05);
@@ -48,7 +48,7 @@ TEST(SimMaestro, ClampsTargetsToItsStoredChannelLimits) {
   maestro.receive(maestro::encodeSetTarget({}, 0, 9000));
   EXPECT_EQ(maestro.pulsePosition(0), 8000);  // the default 3968..8000 (992..2000 us)
   maestro.receive(maestro::encodeSetTarget({}, 0, 0));
-  EXPECT_EQ(maestro.pulsePosition(0), 0);     // off is not clamped
+  EXPECT_EQ(maestro.pulsePosition(0), 0);  // off is not clamped
 }
 
 TEST(SimMaestro, PololuProtocolForThisDeviceOnly) {
@@ -86,7 +86,8 @@ TEST(SimMaestro, ProtocolErrorsAreReportedByGetErrorsAndThenCleared) {
   maestro.receive(Bytes{0x90, 0x09});        // Get Position of a channel it does not have
   const Bytes reply = maestro.receive(Bytes{0xA1});
   ASSERT_EQ(reply.size(), 2u);
-  EXPECT_TRUE(maestro::hasError(maestro::decodeErrors(reply[0], reply[1]), maestro::ErrorBit::SerialProtocol));
+  EXPECT_TRUE(maestro::hasError(maestro::decodeErrors(reply[0], reply[1]),
+                                maestro::ErrorBit::SerialProtocol));
   EXPECT_EQ(maestro.receive(Bytes{0xA1}), (Bytes{0x00, 0x00}));
 }
 
@@ -120,7 +121,8 @@ TEST(SimServoController, ClampsLikeTheRealDriverAndReadsThePulseBack) {
   ServosConfig config = fourJoints();
   config.joint(Joint::Left).max_qus = 7000;
   SimulatedServoController servos(config, clock);
-  EXPECT_EQ(servos.lastTargets(), (rig::JointPositions{5984, 5984, 5984, 5984}));  // powers up at neutral
+  EXPECT_EQ(servos.lastTargets(),
+            (rig::JointPositions{5984, 5984, 5984, 5984}));  // powers up at neutral
   EXPECT_TRUE(servos.setTargets({6500, 100, 9000, 0}));
   EXPECT_EQ(servos.lastTargets(), (rig::JointPositions{6500, 3968, 7000, 0}));
   EXPECT_EQ(servos.position(Joint::Pan), 6500);
@@ -129,7 +131,7 @@ TEST(SimServoController, ClampsLikeTheRealDriverAndReadsThePulseBack) {
   EXPECT_LT(servos.maestro().hornPosition(0), 6500);  // no time has passed: the horn has not moved
   clock.advance(0.1);
   EXPECT_DOUBLE_EQ(servos.maestro().hornPosition(0), 6500 - 8);  // the default 16 qus deadband
-  EXPECT_DOUBLE_EQ(servos.maestro().hornPosition(3), 5984);  // limp where it was
+  EXPECT_DOUBLE_EQ(servos.maestro().hornPosition(3), 5984);      // limp where it was
   EXPECT_EQ(servos.status().device, "sim");
   EXPECT_TRUE(servos.status().connected);
   EXPECT_FALSE(servos.status().dry_run);

@@ -1,7 +1,6 @@
 // vergence-sim-maestro as a child process on a pty, driven by the real termios driver through
 // the symlink it makes: targets set, positions read back (the pulse), the link removed on exit.
 #include <gtest/gtest.h>
-
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -21,15 +20,19 @@ namespace {
 
 using testing::TempDir;
 
-const std::filesystem::path kTool = std::filesystem::path(VERGENCE_BINARY_DIR) / "vergence-sim-maestro";
+const std::filesystem::path kTool =
+    std::filesystem::path(VERGENCE_BINARY_DIR) / "vergence-sim-maestro";
 
 class SimMaestroProcess {
  public:
   explicit SimMaestroProcess(const std::filesystem::path& link) {
     const std::string tool = kTool.string(), link_arg = link.string();
-    std::vector<char*> argv{const_cast<char*>(tool.c_str()), const_cast<char*>("--link"),
-                            const_cast<char*>(link_arg.c_str()), const_cast<char*>("--slew-deg-s"),
-                            const_cast<char*>("500"), nullptr};
+    std::vector<char*> argv{const_cast<char*>(tool.c_str()),
+                            const_cast<char*>("--link"),
+                            const_cast<char*>(link_arg.c_str()),
+                            const_cast<char*>("--slew-deg-s"),
+                            const_cast<char*>("500"),
+                            nullptr};
     if (::posix_spawn(&pid_, tool.c_str(), nullptr, nullptr, argv.data(), environ) != 0) pid_ = -1;
   }
   ~SimMaestroProcess() {

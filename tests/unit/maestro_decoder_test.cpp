@@ -19,10 +19,11 @@ Bytes concat(std::initializer_list<Bytes> parts) {
 }
 
 TEST(MaestroDecoder, DecodesEveryCompactCommand) {
-  const Bytes stream = concat({encodeSetTarget(kCompact, 2, 6000), encodeSetSpeed(kCompact, 5, 140),
-                               encodeSetAcceleration(kCompact, 1, 7), encodeGetPosition(kCompact, 3),
-                               encodeGetMovingState(kCompact), encodeGetErrors(kCompact), encodeGoHome(kCompact),
-                               encodeSetMultipleTargets(kCompact, 0, std::vector<int>{4000, 5000, 8000})});
+  const Bytes stream =
+      concat({encodeSetTarget(kCompact, 2, 6000), encodeSetSpeed(kCompact, 5, 140),
+              encodeSetAcceleration(kCompact, 1, 7), encodeGetPosition(kCompact, 3),
+              encodeGetMovingState(kCompact), encodeGetErrors(kCompact), encodeGoHome(kCompact),
+              encodeSetMultipleTargets(kCompact, 0, std::vector<int>{4000, 5000, 8000})});
   CommandDecoder decoder;
   const auto commands = decoder.feed(stream);
   ASSERT_EQ(commands.size(), 8u);
@@ -33,14 +34,17 @@ TEST(MaestroDecoder, DecodesEveryCompactCommand) {
   EXPECT_EQ(commands[4].command, Command::GetMovingState);
   EXPECT_EQ(commands[5].command, Command::GetErrors);
   EXPECT_EQ(commands[6].command, Command::GoHome);
-  EXPECT_EQ(commands[7], (DecodedCommand{Wire::Compact, Command::SetMultipleTargets, -1, 0, {4000, 5000, 8000}}));
+  EXPECT_EQ(
+      commands[7],
+      (DecodedCommand{Wire::Compact, Command::SetMultipleTargets, -1, 0, {4000, 5000, 8000}}));
   EXPECT_EQ(decoder.protocolErrors(), 0u);
   EXPECT_TRUE(decoder.idle());
 }
 
 TEST(MaestroDecoder, DecodesPololuProtocolWithDeviceNumber) {
   CommandDecoder decoder;
-  const auto commands = decoder.feed(concat({encodeSetTarget(kPololu, 2, 6000), encodeGetErrors(Framing{MaestroProtocol::Pololu, 7})}));
+  const auto commands = decoder.feed(concat(
+      {encodeSetTarget(kPololu, 2, 6000), encodeGetErrors(Framing{MaestroProtocol::Pololu, 7})}));
   ASSERT_EQ(commands.size(), 2u);
   EXPECT_EQ(commands[0], (DecodedCommand{Wire::Pololu, Command::SetTarget, 12, 2, {6000}}));
   EXPECT_EQ(commands[1].wire, Wire::Pololu);
@@ -50,7 +54,8 @@ TEST(MaestroDecoder, DecodesPololuProtocolWithDeviceNumber) {
 
 TEST(MaestroDecoder, PacketsSplitAtEveryByteDecodeTheSame) {
   const Bytes stream = concat({encodeSetMultipleTargets(kPololu, 1, std::vector<int>{6000, 7000}),
-                               encodeSetTarget(kCompact, 3, 3968), encodeMiniSsc(1, 254), encodeGetPosition(kPololu, 0)});
+                               encodeSetTarget(kCompact, 3, 3968), encodeMiniSsc(1, 254),
+                               encodeGetPosition(kPololu, 0)});
   CommandDecoder whole;
   const auto expected = whole.feed(stream);
   ASSERT_EQ(expected.size(), 4u);

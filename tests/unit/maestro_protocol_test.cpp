@@ -22,7 +22,8 @@ TEST(MaestroProtocol, SetTargetCompactMatchesTheGuide) {
 TEST(MaestroProtocol, SetTargetPololuMatchesTheGuide) {
   // 0xAA, device 12, the command with its MSB cleared, then the same data bytes.
   EXPECT_EQ(encodeSetTarget(kPololu, 2, 6000), (Bytes{0xAA, 0x0C, 0x04, 0x02, 0x70, 0x2E}));
-  EXPECT_EQ(encodeSetTarget(Framing{MaestroProtocol::Pololu, 1}, 0, 6000), (Bytes{0xAA, 0x01, 0x04, 0x00, 0x70, 0x2E}));
+  EXPECT_EQ(encodeSetTarget(Framing{MaestroProtocol::Pololu, 1}, 0, 6000),
+            (Bytes{0xAA, 0x01, 0x04, 0x00, 0x70, 0x2E}));
 }
 
 TEST(MaestroProtocol, SetSpeedMatchesTheGuide) {
@@ -40,10 +41,12 @@ TEST(MaestroProtocol, SetAccelerationUsesTwoSevenBitHalves) {
 TEST(MaestroProtocol, SetMultipleTargets) {
   // Count, first channel, then each target low half first: 6000 -> 70 2E, 7000 -> 58 36.
   const std::vector<int> targets{6000, 7000};
-  EXPECT_EQ(encodeSetMultipleTargets(kCompact, 3, targets), (Bytes{0x9F, 0x02, 0x03, 0x70, 0x2E, 0x58, 0x36}));
+  EXPECT_EQ(encodeSetMultipleTargets(kCompact, 3, targets),
+            (Bytes{0x9F, 0x02, 0x03, 0x70, 0x2E, 0x58, 0x36}));
   EXPECT_EQ(encodeSetMultipleTargets(kPololu, 3, targets),
             (Bytes{0xAA, 0x0C, 0x1F, 0x02, 0x03, 0x70, 0x2E, 0x58, 0x36}));
-  EXPECT_THROW(encodeSetMultipleTargets(kCompact, 23, targets), std::invalid_argument);  // 23 ok, 24 not
+  EXPECT_THROW(encodeSetMultipleTargets(kCompact, 23, targets),
+               std::invalid_argument);  // 23 ok, 24 not
   EXPECT_NO_THROW(encodeSetMultipleTargets(kCompact, 22, std::vector<int>{1, 2}));
 }
 
@@ -58,14 +61,17 @@ TEST(MaestroProtocol, Queries) {
   EXPECT_EQ(encodeGoHome(kPololu), (Bytes{0xAA, 0x0C, 0x22}));
 }
 
-TEST(MaestroProtocol, OffIsTargetZero) { EXPECT_EQ(encodeSetTarget(kCompact, 0, 0), (Bytes{0x84, 0x00, 0x00, 0x00})); }
+TEST(MaestroProtocol, OffIsTargetZero) {
+  EXPECT_EQ(encodeSetTarget(kCompact, 0, 0), (Bytes{0x84, 0x00, 0x00, 0x00}));
+}
 
 TEST(MaestroProtocol, FourteenBitLimits) {
   EXPECT_EQ(encodeSetTarget(kCompact, 0, 16383), (Bytes{0x84, 0x00, 0x7F, 0x7F}));
   EXPECT_THROW(encodeSetTarget(kCompact, 0, 16384), std::invalid_argument);
   EXPECT_THROW(encodeSetTarget(kCompact, 0, -1), std::invalid_argument);
   EXPECT_THROW(encodeSetTarget(kCompact, 24, 6000), std::invalid_argument);
-  EXPECT_THROW(encodeSetTarget(Framing{MaestroProtocol::Pololu, 128}, 0, 6000), std::invalid_argument);
+  EXPECT_THROW(encodeSetTarget(Framing{MaestroProtocol::Pololu, 128}, 0, 6000),
+               std::invalid_argument);
 }
 
 TEST(MaestroProtocol, MiniSscIsStartChannelValueInThatOrder) {
@@ -95,7 +101,8 @@ TEST(MaestroProtocol, ErrorsReplyAndNames) {
   EXPECT_TRUE(hasError(bits, ErrorBit::SerialProtocol));
   EXPECT_TRUE(hasError(bits, ErrorBit::ScriptProgramCounter));
   EXPECT_FALSE(hasError(bits, ErrorBit::SerialSignal));
-  EXPECT_EQ(errorNames(bits), (std::vector<std::string>{"serial_protocol", "script_program_counter"}));
+  EXPECT_EQ(errorNames(bits),
+            (std::vector<std::string>{"serial_protocol", "script_program_counter"}));
   EXPECT_EQ(errorNames(0x0001), (std::vector<std::string>{"serial_signal"}));
   EXPECT_EQ(errorNames(0x0002), (std::vector<std::string>{"serial_overrun"}));
   EXPECT_EQ(errorNames(0x0004), (std::vector<std::string>{"serial_rx_buffer_full"}));

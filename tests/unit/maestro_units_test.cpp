@@ -22,8 +22,8 @@ TEST(MaestroUnits, Acceleration) {
   // 1000 deg/s^2 * 44.8 = 44800 qus/s^2; one unit is 1 qus / 10 ms / 80 ms = 1250 qus/s^2.
   EXPECT_EQ(accelerationUnits(1000, 44.8), 36);
   EXPECT_EQ(accelerationUnits(0, 44.8), 0);
-  EXPECT_EQ(accelerationUnits(1, 44.8), 1);        // clamped up to 1
-  EXPECT_EQ(accelerationUnits(1e6, 44.8), 255);    // clamped down to 255
+  EXPECT_EQ(accelerationUnits(1, 44.8), 1);      // clamped up to 1
+  EXPECT_EQ(accelerationUnits(1e6, 44.8), 255);  // clamped down to 255
   EXPECT_DOUBLE_EQ(accelerationQusPerSecond2(4), 5000.0);
 }
 
@@ -43,7 +43,8 @@ TEST(MaestroTargetEncoding, ClampsToTheJointsLimitsAndLetsOffPass) {
 TEST(MaestroTargetEncoding, MicroMaestroGetsOneSetTargetPerServo) {
   const ServosConfig config = seedServos();
   const Bytes bytes = encodeTargets(config, {6000, 6000, 6000, 6000});
-  EXPECT_EQ(bytes, (Bytes{0x84, 0, 0x70, 0x2E, 0x84, 1, 0x70, 0x2E, 0x84, 2, 0x70, 0x2E, 0x84, 3, 0x70, 0x2E}));
+  EXPECT_EQ(bytes, (Bytes{0x84, 0, 0x70, 0x2E, 0x84, 1, 0x70, 0x2E, 0x84, 2, 0x70, 0x2E, 0x84, 3,
+                          0x70, 0x2E}));
 }
 
 TEST(MaestroTargetEncoding, MiniMaestroGroupsContiguousChannelsOnly) {

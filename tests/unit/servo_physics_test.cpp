@@ -1,10 +1,11 @@
 // Servo slew, deadband and the Maestro's speed / acceleration ramps, all in simulated time.
+#include "vergence/sim/servo_physics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "vergence/maestro/units.hpp"
-#include "vergence/sim/servo_physics.hpp"
 
 namespace vergence::sim {
 namespace {
@@ -20,7 +21,8 @@ ServoPhysicsParams hxt900(double deadband_qus = 0) {
 // Steps until the horn has reached `goal`; the time that took, to within one step.
 double timeToReach(ServoPhysics& servo, double goal, double limit_s = 10) {
   const double start = servo.time();
-  while (std::abs(servo.horn() - goal) > 1e-6 && servo.time() - start < limit_s) servo.advance(kStep);
+  while (std::abs(servo.horn() - goal) > 1e-6 && servo.time() - start < limit_s)
+    servo.advance(kStep);
   return servo.time() - start;
 }
 
@@ -58,7 +60,7 @@ TEST(ServoPhysics, SmallChangeInsideTheDeadbandDoesNotMoveTheHorn) {
   servo.setTarget(5984 + 6);       // less than half the width from where it rests
   servo.advance(0.5);
   EXPECT_DOUBLE_EQ(servo.horn(), 5984);
-  servo.setTarget(5984 - 8);       // exactly half: still ignored
+  servo.setTarget(5984 - 8);  // exactly half: still ignored
   servo.advance(0.5);
   EXPECT_DOUBLE_EQ(servo.horn(), 5984);
   EXPECT_FALSE(servo.hornMoving());
@@ -72,7 +74,7 @@ TEST(ServoPhysics, HornStopsAtTheDeadbandEdgeAndTenQusBackIsIgnored) {
   servo.setTarget(7000 - 10);                // a 10 qus change back: still inside the band
   servo.advance(0.5);
   EXPECT_DOUBLE_EQ(servo.horn(), 7000 - 8);
-  servo.setTarget(7000 + 10);                // 18 qus ahead of the horn: it moves
+  servo.setTarget(7000 + 10);  // 18 qus ahead of the horn: it moves
   servo.advance(0.5);
   EXPECT_DOUBLE_EQ(servo.horn(), 7000 + 2);
 }
@@ -88,7 +90,7 @@ TEST(ServoPhysics, SpeedLimitRampsAsTheGuideDocuments) {
   // Speed 140 = 140 qus per 10 ms (3.5 us/ms): 4000 qus takes 29 updates (28 * 140 = 3920).
   ServoPhysics servo(hxt900());
   servo.setSpeed(140);
-  servo.setTarget(5984 - 2000);  // 3984
+  servo.setTarget(5984 - 2000);    // 3984
   EXPECT_EQ(servo.pulse(), 5984);  // the pulse waits for the next 10 ms update
   servo.advanceTo(0.0105);
   EXPECT_EQ(servo.pulse(), 5984 - 140);
@@ -98,7 +100,7 @@ TEST(ServoPhysics, SpeedLimitRampsAsTheGuideDocuments) {
   servo.setTarget(5984 + 2000);  // reverse: without acceleration the ramp turns at once
   servo.advanceTo(0.0605);
   EXPECT_EQ(servo.pulse(), 5984 - 4 * 140);
-  servo.advanceTo(0.1805);       // 12 more updates from -560: 28 * 140 = 3920 < 4000 + 560
+  servo.advanceTo(0.1805);  // 12 more updates from -560: 28 * 140 = 3920 < 4000 + 560
   EXPECT_EQ(servo.pulse(), 5984 - 560 + 12 * 140);
   servo.advanceTo(0.5);
   EXPECT_EQ(servo.pulse(), 7984);
@@ -107,7 +109,7 @@ TEST(ServoPhysics, SpeedLimitRampsAsTheGuideDocuments) {
 
 TEST(ServoPhysics, SpeedLimitedPulseDragsTheHornAlong) {
   ServoPhysics servo(hxt900());
-  servo.setSpeed(10);              // 1000 qus/s, slower than the horn's 22400 qus/s
+  servo.setSpeed(10);  // 1000 qus/s, slower than the horn's 22400 qus/s
   servo.setTarget(5984 + 1000);
   servo.advanceTo(0.5005);
   EXPECT_EQ(servo.pulse(), 5984 + 500);
@@ -142,7 +144,7 @@ TEST(ServoPhysics, OffStopsThePulseAndTheHornStaysLimp) {
   servo.advance(1);
   EXPECT_DOUBLE_EQ(servo.horn(), where);
   servo.setSpeed(1);
-  servo.setTarget(6000);           // out of off the pulse starts at the target, no ramp
+  servo.setTarget(6000);  // out of off the pulse starts at the target, no ramp
   EXPECT_EQ(servo.pulse(), 6000);
 }
 

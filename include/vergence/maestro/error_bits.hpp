@@ -22,7 +22,9 @@ enum class ErrorBit : int {
 inline constexpr std::uint16_t errorMask(ErrorBit bit) {
   return static_cast<std::uint16_t>(1u << static_cast<int>(bit));
 }
-inline constexpr bool hasError(std::uint16_t bits, ErrorBit bit) { return (bits & errorMask(bit)) != 0; }
+inline constexpr bool hasError(std::uint16_t bits, ErrorBit bit) {
+  return (bits & errorMask(bit)) != 0;
+}
 
 // "serial_protocol", ...; an unknown bit n is named "bit_n".
 const char* errorBitName(ErrorBit bit);

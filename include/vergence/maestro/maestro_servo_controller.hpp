@@ -25,7 +25,8 @@ class MaestroServoController final : public rig::ServoController {
  public:
   // Tries to open config.device at once; if that fails the controller still exists, says why
   // in status(), and retries on later calls (no thread: each call checks the backoff).
-  MaestroServoController(const ServosConfig& config, const rig::Clock& clock, ReconnectPolicy policy = {});
+  MaestroServoController(const ServosConfig& config, const rig::Clock& clock,
+                         ReconnectPolicy policy = {});
 
   bool setTargets(const rig::JointPositions& targets_qus) override;
   bool relax() override;

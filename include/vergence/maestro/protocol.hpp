@@ -38,7 +38,8 @@ struct Framing {
 // Throws std::invalid_argument on a channel outside 0..23 or a value outside 0..16383.
 Bytes encodeSetTarget(const Framing& framing, int channel, int target_qus);
 // Targets for channels first_channel, first_channel + 1, ...
-Bytes encodeSetMultipleTargets(const Framing& framing, int first_channel, std::span<const int> targets_qus);
+Bytes encodeSetMultipleTargets(const Framing& framing, int first_channel,
+                               std::span<const int> targets_qus);
 Bytes encodeSetSpeed(const Framing& framing, int channel, int speed_units);
 Bytes encodeSetAcceleration(const Framing& framing, int channel, int accel_units);
 Bytes encodeGetPosition(const Framing& framing, int channel);

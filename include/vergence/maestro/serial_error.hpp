@@ -18,10 +18,13 @@ enum class SerialErrorKind {
 
 class SerialError : public std::runtime_error {
  public:
-  SerialError(SerialErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  SerialError(SerialErrorKind kind, const std::string& message)
+      : std::runtime_error(message), kind_(kind) {}
   SerialErrorKind kind() const { return kind_; }
   // The device is not there (any more): worth reopening later.
-  bool deviceMissing() const { return kind_ == SerialErrorKind::Gone || kind_ == SerialErrorKind::NotFound; }
+  bool deviceMissing() const {
+    return kind_ == SerialErrorKind::Gone || kind_ == SerialErrorKind::NotFound;
+  }
 
  private:
   SerialErrorKind kind_;

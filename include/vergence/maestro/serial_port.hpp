@@ -3,12 +3,12 @@
 // hanging on a silent device. Every failure is a SerialError naming the path and the cause.
 #pragma once
 
+#include <termios.h>
+
 #include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
-
-#include <termios.h>
 
 #include "vergence/maestro/serial_error.hpp"
 

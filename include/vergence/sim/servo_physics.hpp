@@ -15,7 +15,7 @@ struct ServoPhysicsParams {
   int neutral_qus = 5984;        // where a limp horn rests when initial_qus is 0
   int min_qus = 3968;            // the channel limits stored in the Maestro's own settings
   int max_qus = 8000;
-  int home_qus = 0;              // Go Home target; 0 = pulses off (the Maestro's default "Off")
+  int home_qus = 0;  // Go Home target; 0 = pulses off (the Maestro's default "Off")
 };
 
 class ServoPhysics {
@@ -28,8 +28,8 @@ class ServoPhysics {
   // The Maestro's commands, taking effect at the current time(); the caller advances first.
   // `target_qus` is used as given (the Maestro clamps before this); 0 = pulses off.
   void setTarget(int target_qus);
-  void setSpeed(int speed_units);        // qus per 10 ms, 0 = unlimited
-  void setAcceleration(int accel_units); // qus per 10 ms per 80 ms, 0 = unlimited
+  void setSpeed(int speed_units);         // qus per 10 ms, 0 = unlimited
+  void setAcceleration(int accel_units);  // qus per 10 ms per 80 ms, 0 = unlimited
 
   // Moves time forward to `time_s` (never back: an earlier time is ignored).
   void advanceTo(double time_s);
@@ -54,10 +54,10 @@ class ServoPhysics {
 
   ServoPhysicsParams params_;
   double time_s_;
-  std::int64_t next_tick_;     // index of the next 10 ms update (absolute, deterministic)
+  std::int64_t next_tick_;  // index of the next 10 ms update (absolute, deterministic)
   int target_qus_;
-  double pulse_qus_;           // fractional while ramping; 0 = off
-  double velocity_ = 0;        // qus per update, signed
+  double pulse_qus_;     // fractional while ramping; 0 = off
+  double velocity_ = 0;  // qus per update, signed
   int speed_ = 0;
   int accel_ = 0;
   double horn_qus_;

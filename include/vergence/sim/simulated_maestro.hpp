@@ -32,11 +32,11 @@ class SimulatedMaestro {
   // and a later one moves the simulation on (commands after it take effect from there).
   double hornPosition(int channel) const;
   double hornPositionAt(int channel, double time_s) const;
-  int pulsePosition(int channel) const;   // what Get Position answers
+  int pulsePosition(int channel) const;  // what Get Position answers
   int target(int channel) const;
-  bool moving() const;                    // what Get Moving State answers
+  bool moving() const;  // what Get Moving State answers
   bool hornMoving(int channel) const;
-  std::uint16_t errors() const;           // pending error bits (Get Errors clears them)
+  std::uint16_t errors() const;  // pending error bits (Get Errors clears them)
   std::uint64_t commandsReceived() const;
   const ServoPhysicsParams& params(int channel) const;
 
