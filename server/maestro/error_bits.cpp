@@ -39,4 +39,15 @@ std::vector<std::string> errorNames(std::uint16_t bits) {
   return names;
 }
 
+std::string describeErrors(std::uint16_t bits) {
+  if (bits == 0) return {};
+  std::string text = "the Maestro reports:";
+  const char* separator = " ";
+  for (const std::string& name : errorNames(bits)) {
+    text += separator + name;
+    separator = ", ";
+  }
+  return text;
+}
+
 }  // namespace vergence::maestro

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vergence/maestro/error_bits.hpp"
 #include "vergence/maestro/target_encoding.hpp"
 
 namespace vergence::maestro {
@@ -139,6 +140,7 @@ std::optional<std::uint16_t> MaestroServoController::readErrors() {
   const std::uint16_t bits = decodeErrors((*reply)[0], (*reply)[1]);
   std::lock_guard lock(state_mutex_);
   status_.error_bits = bits;
+  if (bits != 0) status_.error = describeErrors(bits);
   return bits;
 }
 

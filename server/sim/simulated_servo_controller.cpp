@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "vergence/maestro/error_bits.hpp"
 #include "vergence/maestro/protocol.hpp"
 #include "vergence/maestro/target_encoding.hpp"
 
@@ -83,6 +84,7 @@ std::optional<std::uint16_t> SimulatedServoController::readErrors() {
   const auto reply = transact(maestro::encodeGetErrors(maestro::framingOf(config_)));
   if (reply.size() != maestro::kErrorsReplyBytes) return std::nullopt;
   status_.error_bits = maestro::decodeErrors(reply[0], reply[1]);
+  if (status_.error_bits != 0) status_.error = maestro::describeErrors(status_.error_bits);
   return status_.error_bits;
 }
 

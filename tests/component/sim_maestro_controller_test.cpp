@@ -171,5 +171,14 @@ TEST(SimServoController, PhysicsFromTheJointsAndDryRun) {
   EXPECT_EQ(servos.position(Joint::Pan), 0);
 }
 
+TEST(SimServoController, ReadErrorsDecodesTheSimulatedMaestrosBits) {
+  rig::SimulatedClock clock;
+  SimulatedServoController servos(fourJoints(), clock);
+  servos.maestro().receive(Bytes{0x12});  // a stray byte on the line
+  EXPECT_EQ(servos.readErrors(), maestro::errorMask(maestro::ErrorBit::SerialProtocol));
+  EXPECT_EQ(servos.status().error, "the Maestro reports: serial_protocol");
+  EXPECT_EQ(servos.readErrors(), 0);  // read, and so cleared
+}
+
 }  // namespace
 }  // namespace vergence::sim

@@ -112,6 +112,8 @@ TEST(MaestroProtocol, ErrorsReplyAndNames) {
   EXPECT_EQ(errorNames(0x0080), (std::vector<std::string>{"script_call_stack"}));
   EXPECT_EQ(errorNames(0x8000), (std::vector<std::string>{"bit_15"}));
   EXPECT_TRUE(errorNames(0).empty());
+  EXPECT_EQ(describeErrors(bits), "the Maestro reports: serial_protocol, script_program_counter");
+  EXPECT_EQ(describeErrors(0), "");
 }
 
 TEST(MaestroProtocol, MovingReply) {

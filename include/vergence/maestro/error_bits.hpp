@@ -29,5 +29,7 @@ inline constexpr bool hasError(std::uint16_t bits, ErrorBit bit) {
 // "serial_protocol", ...; an unknown bit n is named "bit_n".
 const char* errorBitName(ErrorBit bit);
 std::vector<std::string> errorNames(std::uint16_t bits);
+// "the Maestro reports: serial_protocol, script_stack" for a status line; empty for 0.
+std::string describeErrors(std::uint16_t bits);
 
 }  // namespace vergence::maestro
