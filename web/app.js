@@ -202,8 +202,38 @@ function applyStatus(s) {
       $(`bar-${joint}`).style.left = `calc(${Math.max(0, Math.min(1, p)) * 100}% - 1px)`;
     }
   }
+  updateSystem(s);
   addSample(s);
   updateSimCompare();
+}
+
+function updateSystem(s) {
+  $('sys-loop').textContent = `${fmt(s.loop_hz, 1)} Hz`;
+  $('sys-detect').textContent = `${fmt(s.detect_ms, 1)} ms`;
+  $('sys-latency').textContent = `${fmt(s.latency_ms, 1)} ms`;
+  const c = s.cameras || {};
+  $('sys-cameras').textContent = c.left ? `${fmt(c.left.fps, 0)} / ${fmt(c.right.fps, 0)} fps` : '–';
+  $('sys-dropped').textContent = `${s.frames_dropped ?? '–'}`;
+  const sc = s.servo_controller || {};
+  $('sys-servos').textContent = sc.device ? `${sc.device} ${sc.connected ? '✓' : '✗'}` : '–';
+  $('sys-servos').title = sc.error || '';
+  $('sys-commands').textContent = `${sc.commands_sent ?? '–'}`;
+  $('sys-fixations').textContent = `${s.fixations ?? '–'}`;
+}
+
+async function pollHealth() {
+  try {
+    const res = await fetch('/api/health');
+    const h = await res.json();
+    const el = $('health');
+    el.textContent = h.state;
+    el.className = 'pill ' + (h.state === 'ok' ? 'good' : h.state === 'degraded' ? 'warn' : 'bad');
+    $('health-reasons').textContent = (h.reasons || []).join(' · ');
+  } catch (e) {
+    $('health').textContent = 'health –';
+    $('health').className = 'pill';
+  }
+  setTimeout(pollHealth, 2000);
 }
 
 function addSample(s) {
@@ -414,6 +444,7 @@ function main() {
   setConnected(false);
   loadHistory();
   connectEvents();
+  pollHealth();
   setInterval(schedulePlot, 500);  // the time axis moves even when nothing new comes
 }
 

@@ -6,6 +6,7 @@
 #include <httplib.h>
 
 #include "vergence/api/http_json.hpp"
+#include "vergence/api/http_thread_pool.hpp"
 #include "vergence/api/routes.hpp"
 
 namespace vergence::api {
@@ -33,7 +34,7 @@ HttpServer::~HttpServer() { stop(); }
 
 void HttpServer::configure(Services& services) {
   const int threads = http_.max_stream_clients + kMaxEventClients + kRequestWorkers;
-  server_->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
+  server_->new_task_queue = [threads] { return new HttpThreadPool(static_cast<std::size_t>(threads)); };
   server_->set_payload_max_length(kMaxBodyBytes);
   server_->set_read_timeout(5, 0);
   server_->set_write_timeout(5, 0);
