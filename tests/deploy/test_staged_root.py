@@ -282,8 +282,17 @@ class StagedRootTest(unittest.TestCase):
         return subprocess.run([self.staged(PREFIX + "/bin/vergence-healthcheck")], env=environment,
                               capture_output=True, text=True, timeout=30)
 
+    def stagedTree(self):
+        tree = {}
+        for root, _, files in os.walk(self.stage):
+            for name in files:
+                path = os.path.join(root, name)
+                tree[os.path.relpath(path, self.stage)] = os.stat(path).st_mtime_ns
+        return tree
+
     def testStagedServerServesHealthDashboardAndStatus(self):
         port = freePort()
+        before = self.stagedTree()
         process = self.startStagedServer(port)
 
         status, body = httpGet(port, "/api/health")
@@ -303,6 +312,8 @@ class StagedRootTest(unittest.TestCase):
         process.send_signal(signal.SIGTERM)
         self.assertEqual(process.wait(timeout=STOP_TIMEOUT_S), 0)
         self.assertNotEqual(self.healthcheck(port).returncode, 0)
+        # compose runs the image with a read-only root: the server must not write into it.
+        self.assertEqual(self.stagedTree(), before)
 
 
 class HealthcheckScriptTest(unittest.TestCase):
