@@ -6,7 +6,9 @@ into a temporary DESTDIR. The Dockerfile's runtime COPY list is checked against 
 both directions, the runtime packages against the libraries the staged binaries link, and the
 staged server is started from the staged folder with the container's sim configuration (its
 image paths re-rooted at the staged folder) and must serve /api/health, the staged dashboard
-and pass the image's own health check."""
+and pass the image's own health check. The hardware configuration runs too, with stand-ins
+for its devices: none (it must stay up and report itself unhealthy), then the staged
+vergence-sim-maestro on a pty and a video file for the cameras (a jog must move the pan)."""
 
 import copy
 import http.server
@@ -100,27 +102,63 @@ def httpGet(port, path, timeout=5):
         return response.status, response.read()
 
 
-class StagedRootTest(unittest.TestCase):
+def httpAnswer(port, path, timeout=2):
+    """(status, body) for any HTTP answer, error statuses included; None when nothing answers."""
+    try:
+        return httpGet(port, path, timeout)
+    except urllib.error.HTTPError as error:
+        return error.code, error.read()
+    except (urllib.error.URLError, ConnectionError, socket.timeout):
+        return None
+
+
+def httpPost(port, path, document, timeout=5):
+    request = urllib.request.Request(f"http://127.0.0.1:{port}{path}", method="POST",
+                                     data=json.dumps(document).encode(),
+                                     headers={"Content-Type": "application/json"})
+    try:
+        with urllib.request.urlopen(request, timeout=timeout) as response:
+            return response.status, response.read()
+    except urllib.error.HTTPError as error:
+        return error.code, error.read()
+
+
+class Staged:
+    """The staged root, made once for the module (setUpModule) and shared by the tests."""
+    folder = None
+    stage = None
+    build_dir = None
+
+
+def setUpModule():
+    if len(sys.argv) < 3:
+        raise unittest.SkipTest("needs SERVER_BINARY BUILD_DIR (ctest passes them)")
+    Staged.build_dir = os.path.abspath(sys.argv[2])
+    Staged.folder = tempfile.TemporaryDirectory(prefix="vergence-stage-")
+    Staged.stage = os.path.join(Staged.folder.name, "root")
+    result = subprocess.run(["bash", os.path.join(SOURCE_DIR, "docker", "stage-install.sh"),
+                             Staged.build_dir, Staged.stage],
+                            capture_output=True, text=True, timeout=STAGE_TIMEOUT_S)
+    if result.returncode != 0:
+        Staged.folder.cleanup()
+        raise AssertionError("stage-install.sh failed:\n" + result.stdout + result.stderr)
+
+
+def tearDownModule():
+    if Staged.folder is not None:
+        Staged.folder.cleanup()
+
+
+class StagedFixture(unittest.TestCase):
+    """Helpers on the staged root; the test classes below use it."""
+
     @classmethod
     def setUpClass(cls):
-        if len(sys.argv) < 3:
-            raise unittest.SkipTest("needs SERVER_BINARY BUILD_DIR (ctest passes them)")
-        cls.build_dir = os.path.abspath(sys.argv[2])
-        cls.folder = tempfile.TemporaryDirectory(prefix="vergence-stage-")
-        cls.stage = os.path.join(cls.folder.name, "root")
-        result = subprocess.run(["bash", os.path.join(SOURCE_DIR, "docker", "stage-install.sh"),
-                                 cls.build_dir, cls.stage],
-                                capture_output=True, text=True, timeout=STAGE_TIMEOUT_S)
-        if result.returncode != 0:
-            cls.folder.cleanup()
-            raise AssertionError("stage-install.sh failed:\n" + result.stdout + result.stderr)
+        cls.folder = Staged.folder
+        cls.stage = Staged.stage
         cls.stages = readDockerfile()
         cls.runtime = cls.stages[-1]
         cls.server = cls.stage + PREFIX + "/bin/vergence-server"
-
-    @classmethod
-    def tearDownClass(cls):
-        cls.folder.cleanup()
 
     def staged(self, image_path):
         return self.stage + image_path
@@ -146,6 +184,54 @@ class StagedRootTest(unittest.TestCase):
     def loadConfig(self, image_path):
         with open(self.staged(image_path)) as f:
             return json.load(f)
+
+    def startStagedServer(self, port, config=None, name="staged-sim", healthy=True):
+        """Starts the staged binary from the staged folder and waits for /api/health: a 200
+        when `healthy`, else any answer. Returns the process and that answer."""
+        if config is None:
+            config = reroot(self.loadConfig("/etc/vergence/config.json"), self.stage)
+        config_path = os.path.join(self.folder.name, f"{name}.json")
+        with open(config_path, "w") as f:
+            json.dump(config, f)
+        log = open(os.path.join(self.folder.name, f"{name}-{port}.log"), "w+")
+        self.addCleanup(log.close)
+        process = subprocess.Popen([self.server, "--config", config_path, "--bind", "127.0.0.1",
+                                    "--port", str(port)], cwd=self.stage, stdout=log, stderr=log)
+        self.addCleanup(self.stopIfRunning, process)
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while time.monotonic() < deadline:
+            if process.poll() is not None:
+                log.seek(0)
+                self.fail(f"server exited with {process.returncode}:\n{log.read()}")
+            answer = httpAnswer(port, "/api/health")
+            if answer is not None and (answer[0] == 200 or not healthy):
+                return process, answer
+            time.sleep(0.2)
+        log.seek(0)
+        self.fail(f"no /api/health within {START_TIMEOUT_S} s:\n{log.read()}")
+
+    @staticmethod
+    def stopIfRunning(process):
+        if process.poll() is None:
+            process.kill()
+            process.wait(timeout=STOP_TIMEOUT_S)
+
+    def healthcheck(self, port):
+        environment = dict(os.environ, VERGENCE_PORT=str(port), VERGENCE_HEALTH_TIMEOUT_S="5")
+        return subprocess.run([self.staged(PREFIX + "/bin/vergence-healthcheck")], env=environment,
+                              capture_output=True, text=True, timeout=30)
+
+    def stagedTree(self):
+        tree = {}
+        for root, _, files in os.walk(self.stage):
+            for name in files:
+                path = os.path.join(root, name)
+                tree[os.path.relpath(path, self.stage)] = os.stat(path).st_mtime_ns
+        return tree
+
+
+class StagedRootTest(StagedFixture):
+    """The staged tree against the Dockerfile, and the image's default (sim) configuration."""
 
     # --- the COPY list against the staged tree ---
 
@@ -244,56 +330,10 @@ class StagedRootTest(unittest.TestCase):
             self.assertTrue(os.path.isfile(self.staged(web_root) + "/index.html"), web_root)
         self.assertTrue(os.path.isfile(self.staged(sim["sim"]["face_image"])))
 
-    # --- the staged server itself ---
-
-    def startStagedServer(self, port):
-        config = reroot(self.loadConfig("/etc/vergence/config.json"), self.stage)
-        config_path = os.path.join(self.folder.name, "staged-sim.json")
-        with open(config_path, "w") as f:
-            json.dump(config, f)
-        log = open(os.path.join(self.folder.name, f"server-{port}.log"), "w+")
-        self.addCleanup(log.close)
-        process = subprocess.Popen([self.server, "--config", config_path, "--bind", "127.0.0.1",
-                                    "--port", str(port)], cwd=self.stage, stdout=log, stderr=log)
-        self.addCleanup(self.stopIfRunning, process)
-        deadline = time.monotonic() + START_TIMEOUT_S
-        while time.monotonic() < deadline:
-            if process.poll() is not None:
-                log.seek(0)
-                self.fail(f"server exited with {process.returncode}:\n{log.read()}")
-            try:
-                status, _ = httpGet(port, "/api/health", timeout=2)
-                if status == 200:
-                    return process
-            except (urllib.error.URLError, ConnectionError, socket.timeout):
-                pass
-            time.sleep(0.2)
-        log.seek(0)
-        self.fail(f"no /api/health within {START_TIMEOUT_S} s:\n{log.read()}")
-
-    @staticmethod
-    def stopIfRunning(process):
-        if process.poll() is None:
-            process.kill()
-            process.wait(timeout=STOP_TIMEOUT_S)
-
-    def healthcheck(self, port):
-        environment = dict(os.environ, VERGENCE_PORT=str(port), VERGENCE_HEALTH_TIMEOUT_S="5")
-        return subprocess.run([self.staged(PREFIX + "/bin/vergence-healthcheck")], env=environment,
-                              capture_output=True, text=True, timeout=30)
-
-    def stagedTree(self):
-        tree = {}
-        for root, _, files in os.walk(self.stage):
-            for name in files:
-                path = os.path.join(root, name)
-                tree[os.path.relpath(path, self.stage)] = os.stat(path).st_mtime_ns
-        return tree
-
     def testStagedServerServesHealthDashboardAndStatus(self):
         port = freePort()
         before = self.stagedTree()
-        process = self.startStagedServer(port)
+        process, _ = self.startStagedServer(port)
 
         status, body = httpGet(port, "/api/health")
         self.assertEqual(status, 200)
@@ -314,6 +354,86 @@ class StagedRootTest(unittest.TestCase):
         self.assertNotEqual(self.healthcheck(port).returncode, 0)
         # compose runs the image with a read-only root: the server must not write into it.
         self.assertEqual(self.stagedTree(), before)
+
+
+class StagedHardwareConfigTest(StagedFixture):
+    """The container's hardware config from the staged root, its devices replaced by stand-ins:
+    first none at all (a head that is not plugged in), then the staged vergence-sim-maestro
+    on a pty as the Maestro and a video file as both cameras."""
+
+    def hardwareConfig(self, left, right, maestro):
+        config = reroot(self.loadConfig(PREFIX + "/share/vergence/config/container.json"), self.stage)
+        config["cameras"]["left"], config["cameras"]["right"] = left, right
+        config["servos"]["device"] = maestro
+        return config
+
+    def startSimMaestro(self, link):
+        process = subprocess.Popen([self.staged(PREFIX + "/bin/vergence-sim-maestro"), "--link", link],
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        self.addCleanup(self.stopIfRunning, process)
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while not os.path.islink(link):
+            if process.poll() is not None or time.monotonic() > deadline:
+                self.fail("vergence-sim-maestro did not come up: " + process.stderr.read().decode())
+            time.sleep(0.05)
+        return process
+
+    def testHardwareConfigWithoutAHeadStaysUpAndUnhealthy(self):
+        missing = os.path.join(self.folder.name, "absent")
+        config = self.hardwareConfig(missing + "-video0", missing + "-video2", missing + "-maestro")
+        port = freePort()
+        process, _ = self.startStagedServer(port, config, "no-head", healthy=False)
+        # The first answers may come before the first attempt to open the devices.
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while True:
+            status, body = httpAnswer(port, "/api/health")
+            health = json.loads(body)
+            if missing + "-maestro" in " ".join(health["checks"]["servos"]["reasons"]):
+                break
+            self.assertLess(time.monotonic(), deadline, f"the Maestro's path never named: {health}")
+            time.sleep(0.2)
+        self.assertEqual(status, 503, health)
+        self.assertEqual(health["state"], "down")
+        self.assertEqual(health["checks"]["cameras"]["state"], "down")
+        self.assertNotEqual(health["checks"]["servos"]["state"], "ok")
+        # Unhealthy for Docker, but alive: it serves its status and waits for the devices.
+        self.assertNotEqual(self.healthcheck(port).returncode, 0)
+        self.assertEqual(httpGet(port, "/api/status")[0], 200)
+        self.assertIsNone(process.poll())
+        process.send_signal(signal.SIGTERM)
+        self.assertEqual(process.wait(timeout=STOP_TIMEOUT_S), 0)
+
+    def testHardwareConfigDrivesAMaestroOnAPty(self):
+        link = os.path.join(self.folder.name, "maestro")
+        maestro = self.startSimMaestro(link)
+        video = os.path.join(SOURCE_DIR, "tests", "data", "Megamind.avi")
+        port = freePort()
+        process, (status, body) = self.startStagedServer(port, self.hardwareConfig(video, video, link),
+                                                         "pty-maestro")
+        self.assertEqual(json.loads(body)["checks"]["servos"]["state"], "ok", body)
+        self.assertEqual(self.healthcheck(port).returncode, 0)
+
+        status, body = httpGet(port, "/api/status")
+        start = json.loads(body)
+        self.assertEqual(start["mode"], "manual")  # container.json starts a real head in manual
+        neutral = self.loadConfig(PREFIX + "/share/vergence/config/container.json")["servos"]["joints"]["pan"]
+        status, body = httpPost(port, "/api/jog", {"joint": "pan", "delta_deg": 5})
+        self.assertEqual(status, 200, body)
+        expected = neutral["neutral_qus"] + neutral["direction"] * 5 * neutral["qus_per_degree"]
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while True:
+            pan = json.loads(httpGet(port, "/api/status")[1])["servos"]["pan"]
+            if abs(pan["position_qus"] - expected) <= 1:
+                break
+            self.assertLess(time.monotonic(), deadline, f"pan at {pan}, expected {expected} qus")
+            time.sleep(0.1)
+        self.assertAlmostEqual(pan["angle_deg"], 5.0, delta=0.05)
+
+        process.send_signal(signal.SIGTERM)
+        self.assertEqual(process.wait(timeout=STOP_TIMEOUT_S), 0)
+        maestro.send_signal(signal.SIGTERM)
+        maestro.wait(timeout=STOP_TIMEOUT_S)
+        self.assertFalse(os.path.lexists(link))
 
 
 class HealthcheckScriptTest(unittest.TestCase):
