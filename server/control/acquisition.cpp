@@ -49,7 +49,7 @@ std::optional<ControlCommand> Acquisition::searchAlongRay(geometry::Eye eye,
     const double depth = depths[ray_try_++ % depths.size()];
     const auto point = context_.head.pointOnRayAtDepth(head.angles, eye, ray, depth);
     if (!point) continue;
-    const auto angles = aimAt(context_, *point, head.angles, false);
+    const auto angles = aimAt(context_, *point, head.angles);
     if (!angles) continue;
     ControlCommand command;
     command.angles = *angles;
@@ -63,7 +63,7 @@ std::optional<ControlCommand> Acquisition::sweep(const HeadState& head) {
   const std::vector<SweepPose> poses = sweepPattern();
   const SweepPose pose = poses[sweep_index_++ % poses.size()];
   const auto angles =
-      aimAt(context_, pointAhead(context_, pose.pan_deg, 0.0, pose.depth_mm), head.angles, false);
+      aimAt(context_, pointAhead(context_, pose.pan_deg, 0.0, pose.depth_mm), head.angles);
   if (!angles) return std::nullopt;
   ControlCommand command;
   command.angles = *angles;

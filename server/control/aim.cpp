@@ -25,15 +25,15 @@ double keepIfSmall(const JointConfig& joint, double wanted_deg, double current_d
 
 std::optional<geometry::HeadAngles> aimAt(const ControlContext& context, const cv::Vec3d& point_mm,
                                           const geometry::HeadAngles& current,
-                                          bool keep_small_neck_moves) {
+                                          KeepSmallNeckMoves keep) {
   const auto ideal = context.head.lookAt(point_mm);
   if (!ideal) return std::nullopt;
   const JointConfig& pan = context.servos.joint(Joint::Pan);
   const JointConfig& tilt = context.servos.joint(Joint::Tilt);
-  const double pan_deg = keepIfSmall(pan, clampToRange(pan, ideal->pan_deg), current.pan_deg,
-                                     keep_small_neck_moves);
-  const double tilt_deg = keepIfSmall(tilt, clampToRange(tilt, ideal->tilt_deg),
-                                      current.tilt_deg, keep_small_neck_moves);
+  const double pan_deg =
+      keepIfSmall(pan, clampToRange(pan, ideal->pan_deg), current.pan_deg, keep.pan);
+  const double tilt_deg =
+      keepIfSmall(tilt, clampToRange(tilt, ideal->tilt_deg), current.tilt_deg, keep.tilt);
   if (pan_deg == ideal->pan_deg && tilt_deg == ideal->tilt_deg) return ideal;
   return context.head.vergeOn(point_mm, pan_deg, tilt_deg);
 }

@@ -27,10 +27,6 @@ bool GeometricController::requestFixation() {
   return true;
 }
 
-double GeometricController::eyeOffsetPx(const vision::FaceMeasurement& face) const {
-  return cv::norm(face.centre - context_.camera.centre());
-}
-
 std::optional<ControlCommand> GeometricController::fixation(const vision::StereoFaces& faces,
                                                             const HeadState& head) const {
   const auto& left = *faces.eyes[0];
@@ -41,8 +37,14 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
   const auto hit = geometry::triangulateRays(context_.head, head.angles,
                                              context_.camera.pixelToRay(left.centre),
                                              context_.camera.pixelToRay(right.centre));
+  // Per axis: an eye horizontally, tilt vertically, off by more than tolerance / sqrt(2) must
+  // get there even when the correction is below its deadband; with both axes inside that,
+  // the eye is inside the tolerance, so an unconverged head always has a decisive move left.
+  const double axis_tolerance = context_.control.converge_tolerance_px / std::sqrt(2.0);
+  const cv::Point2d centre = context_.camera.centre();
+  const bool tilt_off = std::abs(0.5 * (left.centre.y + right.centre.y) - centre.y) > axis_tolerance;
   std::optional<geometry::HeadAngles> angles;
-  if (hit) angles = aimAt(context_, hit->point_mm, head.angles, true);
+  if (hit) angles = aimAt(context_, hit->point_mm, head.angles, {true, !tilt_off});
   if (!angles) {
     // Rays that do not meet ahead (parallel, or a wrong pairing): each eye its own angle.
     angles = head.angles;
@@ -58,14 +60,16 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
                        context_.camera.verticalAngle(mean) * 180.0 / M_PI;
   }
   command.angles = *angles;
-  const double tolerance = context_.control.converge_tolerance_px;
+  const auto decisiveIf = [](bool off) {
+    return off ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
+  };
   command.policy[static_cast<int>(Joint::Pan)] = MovePolicy::HoldIfSmall;
-  command.policy[static_cast<int>(Joint::Tilt)] = MovePolicy::HoldIfSmall;
-  // An eye off target must get there even when the correction is below its deadband.
+  command.policy[static_cast<int>(Joint::Tilt)] =
+      decisiveIf(tilt_off);
   command.policy[static_cast<int>(Joint::Left)] =
-      eyeOffsetPx(left) > tolerance ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
+      decisiveIf(std::abs(left.centre.x - centre.x) > axis_tolerance);
   command.policy[static_cast<int>(Joint::Right)] =
-      eyeOffsetPx(right) > tolerance ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
+      decisiveIf(std::abs(right.centre.x - centre.x) > axis_tolerance);
   return command;
 }
 

@@ -52,8 +52,12 @@ StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
     faces.eyes[eye] = FaceMeasurement{box, centreOf(box), searches[eye]->tracked,
                                       searches[eye]->detect_ms, d.neighbours};
   }
+  if (faces.eyes[0]) holdLeftPoint(*faces.eyes[0]);
   if (faces.both()) {
-    auto match = matchFacePatch(gray_[0], faces.eyes[0]->box, gray_[1], faces.eyes[1]->centre);
+    const cv::Point2d c = faces.eyes[0]->centre;
+    const cv::Size2d size = faces.eyes[0]->box.size();
+    const cv::Rect2d around(c.x - size.width / 2, c.y - size.height / 2, size.width, size.height);
+    auto match = matchFacePatch(gray_[0], around, gray_[1], faces.eyes[1]->centre);
     if (match) {
       faces.eyes[1]->centre = faces.eyes[0]->centre + match->offset;
       faces.match_score = match->score;
@@ -68,12 +72,33 @@ StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
   return faces;
 }
 
+void StereoFaceFinder::holdLeftPoint(FaceMeasurement& left) {
+  if (anchor_) {
+    const auto match = matchFacePatch(anchor_->gray, anchor_->box, gray_[0], left.centre);
+    if (match) {
+      left.centre = centreOf(anchor_->box) + match->offset;
+      // The face grew or shrank (it moved in depth): the same point, anchored afresh at the
+      // new scale, so that the point followed never jumps.
+      const double ratio = left.box.width / anchor_->box.width;
+      if (ratio < 0.8 || ratio > 1.25) {
+        const cv::Size2d size = left.box.size();
+        anchor_ = Anchor{gray_[0].clone(), cv::Rect2d(left.centre.x - size.width / 2,
+                                                      left.centre.y - size.height / 2,
+                                                      size.width, size.height)};
+      }
+      return;
+    }
+  }
+  anchor_ = Anchor{gray_[0].clone(), left.box};
+}
+
 void StereoFaceFinder::shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px) {
   for (int eye = 0; eye < 2; ++eye) trackers_[eye].shift(delta_px[eye], sigma_px);
 }
 
 void StereoFaceFinder::reset() {
   for (auto& tracker : trackers_) tracker.reset();
+  anchor_.reset();
 }
 
 }  // namespace vergence::vision

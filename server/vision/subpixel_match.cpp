@@ -18,13 +18,15 @@ std::optional<PatchMatch> matchFacePatch(const cv::Mat& left_gray, const cv::Rec
                                          const cv::Mat& right_gray, cv::Point2d right_guess,
                                          const PatchMatchParams& params) {
   const double size = 0.5 * (left_box.width + left_box.height);
-  const int patch = std::max(8, static_cast<int>(std::lround(size * params.patch_fraction)));
+  const int patch = std::clamp(static_cast<int>(std::lround(size * params.patch_fraction)), 8,
+                               std::max(8, params.max_patch_px));
   const cv::Point2d left_centre(left_box.x + left_box.width / 2, left_box.y + left_box.height / 2);
   const cv::Rect tmpl_rect(static_cast<int>(std::lround(left_centre.x - patch / 2.0)),
                            static_cast<int>(std::lround(left_centre.y - patch / 2.0)), patch, patch);
   if ((tmpl_rect & cv::Rect(0, 0, left_gray.cols, left_gray.rows)) != tmpl_rect) return std::nullopt;
-  const int radius = std::max(params.min_search_px,
-                              static_cast<int>(std::lround(size * params.search_fraction)));
+  const int radius = std::clamp(static_cast<int>(std::lround(size * params.search_fraction)),
+                                params.min_search_px,
+                                std::max(params.min_search_px, params.max_search_px));
   // Where the template's top-left would be if the guess were exact.
   const cv::Point2d guess_tl = right_guess - (left_centre - cv::Point2d(tmpl_rect.tl()));
   const cv::Rect search_rect(static_cast<int>(std::lround(guess_tl.x)) - radius,
@@ -33,14 +35,7 @@ std::optional<PatchMatch> matchFacePatch(const cv::Mat& left_gray, const cv::Rec
   if ((search_rect & cv::Rect(0, 0, right_gray.cols, right_gray.rows)) != search_rect) {
     return std::nullopt;
   }
-  // Big faces are matched at a reduced scale: the same sub-pixel peak, a fraction of the cost.
-  const double scale = std::min(1.0, static_cast<double>(params.max_patch_px) / patch);
-  cv::Mat tmpl = left_gray(tmpl_rect), search = right_gray(search_rect);
-  if (scale < 1.0) {
-    cv::resize(tmpl, tmpl, cv::Size(), scale, scale, cv::INTER_AREA);
-    cv::resize(search, search, cv::Size(), scale, scale, cv::INTER_AREA);
-  }
-  if (search.cols <= tmpl.cols || search.rows <= tmpl.rows) return std::nullopt;
+  const cv::Mat tmpl = left_gray(tmpl_rect), search = right_gray(search_rect);
   cv::Mat response;
   cv::matchTemplate(search, tmpl, response, cv::TM_CCOEFF_NORMED);
   double peak = 0;
@@ -55,7 +50,7 @@ std::optional<PatchMatch> matchFacePatch(const cv::Mat& left_gray, const cv::Rec
   const double dx = parabolicPeakOffset(r(at.x - 1, at.y), r(at.x, at.y), r(at.x + 1, at.y));
   const double dy = parabolicPeakOffset(r(at.x, at.y - 1), r(at.x, at.y), r(at.x, at.y + 1));
   const cv::Point2d matched_tl =
-      cv::Point2d(search_rect.tl()) + cv::Point2d(at.x + dx, at.y + dy) / scale;
+      cv::Point2d(search_rect.tl()) + cv::Point2d(at.x + dx, at.y + dy);
   return PatchMatch{matched_tl - cv::Point2d(tmpl_rect.tl()), peak};
 }
 

@@ -46,7 +46,7 @@ TEST_P(SubpixelShift, RecoversTheShiftBelowATenthOfAPixel) {
 
 INSTANTIATE_TEST_SUITE_P(Shifts, SubpixelShift, ::testing::Values(0.0, 0.2, 0.45, 0.7, -0.3));
 
-TEST(SubpixelMatch, LargeFacesAreMatchedAtReducedScaleAsAccurately) {
+TEST(SubpixelMatch, LargeFacesAreMatchedWithTheirCentreOnly) {
   const cv::Mat left = frameWithHead({100, 0}, 2.0);
   const cv::Mat right = frameWithHead({100 - 20.3, 0}, 2.0);
   const cv::Rect2d left_box(100 + 86, 104, 200, 200);

@@ -12,11 +12,16 @@
 
 namespace vergence::control {
 
-// With `keep_small_neck_moves`, a pan or tilt change below its deadband is not made (the
-// eyes make up for it). nullopt for a point the head cannot look at (behind it).
+// Which neck joints keep still when their change would be below the deadband (the eyes make
+// up for pan; a small tilt error is left for later).
+struct KeepSmallNeckMoves {
+  bool pan = false, tilt = false;
+};
+
+// nullopt for a point the head cannot look at (behind it).
 std::optional<geometry::HeadAngles> aimAt(const ControlContext& context, const cv::Vec3d& point_mm,
                                           const geometry::HeadAngles& current,
-                                          bool keep_small_neck_moves);
+                                          KeepSmallNeckMoves keep = {});
 
 // A point straight ahead of the head as posed at `pan_deg`, `tilt_deg`, at a depth.
 cv::Vec3d pointAhead(const ControlContext& context, double pan_deg, double tilt_deg,

@@ -24,8 +24,6 @@ class GeometricController final : public Controller {
                                          const HeadState& head) const;
 
  private:
-  double eyeOffsetPx(const vision::FaceMeasurement& face) const;
-
   ControlContext context_;
   Acquisition acquisition_;
   bool fixation_requested_ = false;

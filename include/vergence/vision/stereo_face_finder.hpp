@@ -1,6 +1,8 @@
 // Both eyes' face search for one stereo frame: the two trackers run in parallel, the stereo
-// choice picks one face per eye, and the patch correlation refines the right eye's centre to
-// the left's face point below a pixel.
+// choice picks one face per eye, and patch correlation does the rest below a pixel: the left
+// eye's face point is held on the same spot of the face from frame to frame (an anchor patch,
+// not the detector box, whose centre jitters by pixels), and the right eye's centre is that
+// same spot found in the right image.
 #pragma once
 
 #include <array>
@@ -43,8 +45,16 @@ class StereoFaceFinder {
   bool tracking(int eye) const { return trackers_[eye].tracking(); }
 
  private:
+  // The left face as first seen: its box centre is the face point followed.
+  struct Anchor {
+    cv::Mat gray;
+    cv::Rect2d box;
+  };
+  void holdLeftPoint(FaceMeasurement& left);
+
   std::array<FaceTracker, 2> trackers_;
   std::array<cv::Mat, 2> gray_;
+  std::optional<Anchor> anchor_;
 };
 
 }  // namespace vergence::vision

@@ -1,6 +1,7 @@
-// Sub-pixel correspondence of a face between the eyes: the centre part of the left eye's face
-// box correlated (normalised cross-correlation) around the right eye's box, with a parabola
-// through the peak. It measures the residual disparity far below the detector's jitter.
+// Sub-pixel correspondence of a face between two images (the two eyes, or one eye's earlier
+// frame and its current one): the centre part of a face box correlated (normalised
+// cross-correlation) around a guess, with a parabola through the peak. It measures the
+// residual disparity, and holds a face point steady, far below the detector's jitter.
 #pragma once
 
 #include <optional>
@@ -11,9 +12,17 @@ namespace vergence::vision {
 
 struct PatchMatchParams {
   double patch_fraction = 0.6;   // the centre of the box: less background, which has other depths
-  int max_patch_px = 80;         // larger patches are matched at a reduced scale
-  double search_fraction = 0.15; // search radius as a fraction of the face size
+  // A near face is not flat in disparity: a frontal plane at depth Z seen by verged eyes has
+  // a disparity that falls off with the square of the angle from the fixation, so a wide
+  // patch averages it and reads the depth too far by about (half-width angle)^2 / 3. A patch
+  // of at most 48 px (under 3.3 degrees either side at 640 px and 75 degrees) keeps that
+  // below 0.1 %.
+  int max_patch_px = 48;
+  // The search radius: the guess is a detector box centre, which moves by up to a fifth of
+  // the face size when the detector jumps between its scale steps.
+  double search_fraction = 0.25;
   int min_search_px = 6;
+  int max_search_px = 40;
   double min_score = 0.6;        // weaker correlations are not a match
 };
 
