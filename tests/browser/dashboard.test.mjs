@@ -28,7 +28,7 @@ async function eventually(what, fn, attempts = 150, everyMs = 100) {
   throw new Error(`never happened: ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
 }
 
-function startServer() {
+function startServer(fixedPort = 0) {
   const config = path.join(work, 'config.json');
   writeFileSync(config, JSON.stringify({
     http: { bind: '127.0.0.1', port: 0 },
@@ -37,7 +37,7 @@ function startServer() {
     control: { mode: 'geometric' },
     sim: { realtime: true, target: { motion: 'fixed', position_mm: [0, 0, 700] } },
   }, null, 2));
-  const child = spawn(serverBinary, ['--config', config, '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+  const child = spawn(serverBinary, ['--config', config, '--port', String(fixedPort)], { stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '';
   child.stderr.on('data', (d) => process.stderr.write(d));
   const port = new Promise((resolve, reject) => {
@@ -51,8 +51,15 @@ function startServer() {
   return { child, port };
 }
 
+async function stopServer(server) {
+  if (server.child.exitCode !== null) return;
+  const exited = new Promise((resolve) => server.child.on('exit', resolve));
+  server.child.kill('SIGTERM');
+  await exited;
+}
+
 async function main() {
-  const server = startServer();
+  let server = startServer();
   const port = await server.port;
   const base = `http://127.0.0.1:${port}`;
   const api = async (method, p, body) => {
@@ -104,10 +111,18 @@ async function main() {
     await eventually('the manual button is active', () => page.$eval('#modes button[data-mode="manual"]', (b) => b.classList.contains('active')));
 
     // A jog in manual mode changes the servo reading: the button, then the keyboard.
-    const panBefore = (await api('GET', '/api/status')).body.servos.pan.position_qus;
+    // First the r key: recenter, so no command from the automatic mode is still on its way.
+    await page.keyboard.press('r');
+    const neutral = 5984;
+    await eventually('r recentred every joint', async () => {
+      const servos = (await api('GET', '/api/status')).body.servos;
+      return ['pan', 'tilt', 'left', 'right'].every((j) => servos[j].position_qus === neutral);
+    }, 300);
+    await eventually('the page shows pan at neutral', async () => (await page.textContent('#angle-pan')) === '+0.00°');
     const shownBefore = await page.textContent('#angle-pan');
     await page.click('#joint-pan button[data-dir="fwd"]');
-    await eventually('the pan servo moved', async () => (await api('GET', '/api/status')).body.servos.pan.position_qus > panBefore);
+    // One step of the default 16 qus, to the head's right (positive pan).
+    await eventually('the pan servo moved one step', async () => (await api('GET', '/api/status')).body.servos.pan.position_qus === neutral + 16, 300);
     await eventually('the pan reading changed', async () => (await page.textContent('#angle-pan')) !== shownBefore);
     const tiltBefore = (await api('GET', '/api/status')).body.servos.tilt.angle_deg;
     await page.keyboard.press('8');  // tilt up: positive
@@ -128,11 +143,25 @@ async function main() {
     await page.screenshot({ path: shot });
     console.log(`screenshot: ${shot}`);
     assert.deepEqual(errors, [], 'no JavaScript errors on the page');
+
+    // The server restarts on the same port: the page says so, then recovers by itself.
+    await stopServer(server);
+    await eventually('the page notices the server is gone', async () => (await page.textContent('#connection')) !== 'connected');
+    server = startServer(port);
+    await server.port;
+    await eventually('the page reconnects', async () => (await page.textContent('#connection')) === 'connected', 300);
+    const frameAfter = await eventually('status flows again', async () => Number(await page.textContent('#frame')) > 0 && Number(await page.textContent('#frame')));
+    await api('PUT', '/api/sim/target', { motion: 'circle', width_mm: 300, speed_mm_s: 200 });
+    const leftShot = await page.locator('#view-left').screenshot();
+    await eventually('the left view streams again', async () =>
+      (await page.$eval('#view-left', (img) => img.naturalWidth === 640)) &&
+      !(await page.locator('#view-left').screenshot()).equals(leftShot));
+    assert.ok(frameAfter > 0);
     console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel');
   } finally {
     await context.close();
     rmSync(profile, { recursive: true, force: true });
-    server.child.kill('SIGTERM');
+    await stopServer(server);
   }
 }
 
