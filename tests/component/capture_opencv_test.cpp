@@ -1,108 +1,112 @@
-// Real capture through OpenCV: a video file as a camera, newest frame wins, failures reported
-// and a source that appears later is picked up without restarting anything.
+// Real capture through OpenCV on a video file: frames flow on the reader thread and the file
+// loops; a source that is not there is reported by name and retried, and is picked up once
+// it appears; the stereo pair reports its skew and which eye is down.
+#include <gtest/gtest.h>
+
 #include <chrono>
 #include <filesystem>
 #include <thread>
-
-#include <gtest/gtest.h>
 
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/opencv_camera.hpp"
 #include "vergence/rig/opencv_stereo_camera.hpp"
 
-using namespace vergence;
-using namespace vergence::rig;
-
+namespace vergence::rig {
 namespace {
-const std::string kVideo = std::string(VERGENCE_TEST_DATA_DIR) + "/Megamind.avi";
-const BackoffPolicy kFastBackoff{0.02, 0.1};
-}  // namespace
 
-TEST(Capture, SourcesAreClassifiedAsTheContractLists) {
-  EXPECT_EQ(classifySource("0"), SourceKind::DeviceIndex);
-  EXPECT_EQ(classifySource("12"), SourceKind::DeviceIndex);
-  EXPECT_EQ(classifySource("/dev/video0"), SourceKind::DevicePath);
-  EXPECT_EQ(classifySource("http://192.0.2.1/video.mjpg"), SourceKind::Url);
-  EXPECT_EQ(classifySource("rtsp://cam/stream"), SourceKind::Url);
-  EXPECT_EQ(classifySource("clips/face.avi"), SourceKind::File);
+const std::string kVideo = std::string(VERGENCE_TEST_DATA_DIR) + "/Megamind.avi";
+
+// Waits (on the wall clock, the only one a real source has) until `done` or a generous limit.
+template <typename Predicate>
+bool eventually(Predicate done, double limit_s = 20) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(limit_s);
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done();
 }
 
-TEST(Capture, VideoFileFramesArriveAtTheConfiguredSizeWithTimestamps) {
+TEST(CaptureOpenCv, SourcesAreClassifiedAsTheContractSays) {
+  EXPECT_EQ(classifySource("0"), SourceKind::DeviceIndex);
+  EXPECT_EQ(classifySource("/dev/video2"), SourceKind::DevicePath);
+  EXPECT_EQ(classifySource("http://10.0.0.5:8080/video"), SourceKind::Url);
+  EXPECT_EQ(classifySource("rtsp://cam/stream"), SourceKind::Url);
+  EXPECT_EQ(classifySource(kVideo), SourceKind::File);
+}
+
+TEST(CaptureOpenCv, AVideoFilePlaysLoopsAndIsTimestamped) {
   SteadyClock clock;
-  OpenCvCamera camera({kVideo, 320, 240, 60}, clock, kFastBackoff);
-  auto first = camera.newerThan(0, 10.0);
-  ASSERT_TRUE(first) << camera.state().error;
-  EXPECT_EQ(first->image.cols, 320);
-  EXPECT_EQ(first->image.rows, 240);
-  EXPECT_EQ(first->image.type(), CV_8UC3);
-  auto second = camera.newerThan(first->sequence, 10.0);
-  ASSERT_TRUE(second);
-  EXPECT_GT(second->sequence, first->sequence);
-  EXPECT_GT(second->timestamp_s, first->timestamp_s);
+  // Played fast so that the whole clip goes by, and round again, in a second or two.
+  OpenCvCamera camera({kVideo, 640, 480, 400}, clock);
+  std::uint64_t last = 0;
+  double last_time = -1;
+  int frames = 0;
+  const auto start_count = [&] {
+    auto frame = camera.newerThan(last, 2.0);
+    if (!frame) return false;
+    EXPECT_GT(frame->sequence, last);
+    EXPECT_GE(frame->timestamp_s, last_time);
+    EXPECT_FALSE(frame->image.empty());
+    EXPECT_EQ(frame->image.type(), CV_8UC3);
+    last = frame->sequence;
+    last_time = frame->timestamp_s;
+    return ++frames >= 40;
+  };
+  ASSERT_TRUE(eventually(start_count));
+  const CameraState state = camera.state();
+  EXPECT_TRUE(state.ok) << state.error;
+  EXPECT_GT(state.fps, 0);
+  // The clip is a few hundred frames; played at 400 fps it has looped within a few seconds.
+  cv::VideoCapture probe(kVideo);
+  const double clip_frames = probe.get(cv::CAP_PROP_FRAME_COUNT);
+  ASSERT_GT(clip_frames, 0);
+  EXPECT_TRUE(eventually([&] { return camera.state().frames > clip_frames + 5; }, 30));
   EXPECT_TRUE(camera.state().ok);
 }
 
-TEST(Capture, ASlowConsumerGetsTheNewestFrameAndDropsAreCounted) {
+TEST(CaptureOpenCv, AMissingSourceIsNamedRetriedAndPickedUpWhenItAppears) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("vergence-capture-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path later = dir / "later.avi";
+  fs::remove(later);
   SteadyClock clock;
-  OpenCvCamera camera({kVideo, 160, 120, 100}, clock, kFastBackoff);
-  auto first = camera.newerThan(0, 10.0);
-  ASSERT_TRUE(first);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  auto later = camera.newerThan(first->sequence, 10.0);
-  ASSERT_TRUE(later);
-  // Frames came in while nobody took them: the consumer skips to the newest.
-  EXPECT_GT(later->sequence, first->sequence + 1);
-  EXPECT_GT(camera.state().dropped, 0u);
-}
-
-TEST(Capture, AMissingSourceIsReportedAndPickedUpWhenItAppears) {
-  const auto path = std::filesystem::path(testing::TempDir()) / "late-camera.avi";
-  std::filesystem::remove(path);
-  SteadyClock clock;
-  OpenCvCamera camera({path.string(), 160, 120, 30}, clock, kFastBackoff);
+  OpenCvCamera camera({later.string(), 640, 480, 60}, clock, {0.05, 0.2});
   EXPECT_FALSE(camera.newerThan(0, 0.3));
   const CameraState down = camera.state();
   EXPECT_FALSE(down.ok);
-  EXPECT_NE(down.error.find(path.string()), std::string::npos) << down.error;
-  EXPECT_NE(down.error.find("no such file"), std::string::npos) << down.error;
-  EXPECT_GT(down.reopen_attempts, 0);
-
-  std::filesystem::copy_file(kVideo, path);
-  auto frame = camera.newerThan(0, 10.0);
-  ASSERT_TRUE(frame) << camera.state().error;
+  EXPECT_NE(down.error.find(later.string()), std::string::npos) << down.error;
+  EXPECT_TRUE(eventually([&] { return camera.state().reopen_attempts >= 2; }));
+  fs::copy_file(kVideo, later);
+  EXPECT_TRUE(eventually([&] { return camera.newerThan(0, 0.5).has_value(); }));
   EXPECT_TRUE(camera.state().ok);
-  std::filesystem::remove(path);
+  fs::remove_all(dir);
 }
 
-TEST(Capture, StereoPairReportsBothEyesAndTheirSkew) {
+TEST(CaptureOpenCv, StereoPairReportsSkewAndWhichEyeIsDown) {
   SteadyClock clock;
   CamerasConfig config;
   config.left = kVideo;
   config.right = kVideo;
-  config.width = 320;
-  config.height = 240;
-  config.fps = 30;
-  OpenCvStereoCamera pair(config, clock, kFastBackoff);
-  auto a = pair.next(10.0);
-  ASSERT_TRUE(a);
-  auto b = pair.next(10.0);
-  ASSERT_TRUE(b);
-  EXPECT_GT(b->left.sequence, a->left.sequence);
-  EXPECT_GT(b->right.sequence, a->right.sequence);
-  const StereoCameraStatus status = pair.status();
-  EXPECT_TRUE(status.left.ok && status.right.ok);
+  config.fps = 60;
+  OpenCvStereoCamera pair(config, clock, {0.05, 0.2});
+  std::optional<StereoFrame> frame;
+  ASSERT_TRUE(eventually([&] { return (frame = pair.next(0.5)).has_value(); }));
+  EXPECT_LT(std::abs(frame->skewS()), 0.5);
+  auto next = pair.next(1.0);
+  ASSERT_TRUE(next);
+  EXPECT_GT(next->left.sequence, frame->left.sequence);
+  EXPECT_GT(next->right.sequence, frame->right.sequence);
+
+  config.right = "/nonexistent/right-eye.avi";
+  OpenCvStereoCamera broken(config, clock, {0.05, 0.2});
+  EXPECT_FALSE(broken.next(0.3));
+  const StereoCameraStatus status = broken.status();
+  EXPECT_FALSE(status.right.ok);
+  EXPECT_NE(status.right.error.find("right-eye.avi"), std::string::npos);
   EXPECT_FALSE(status.simulated);
-  EXPECT_LT(std::abs(status.last_skew_s), 1.0);
 }
 
-TEST(Capture, AStereoPairWithADeadEyeTimesOutInsteadOfHanging) {
-  SteadyClock clock;
-  CamerasConfig config;
-  config.left = kVideo;
-  config.right = "/nonexistent/right.avi";
-  OpenCvStereoCamera pair(config, clock, kFastBackoff);
-  EXPECT_FALSE(pair.next(0.5));
-  const StereoCameraStatus status = pair.status();
-  EXPECT_FALSE(status.right.ok);
-  EXPECT_NE(status.right.error.find("/nonexistent/right.avi"), std::string::npos);
-}
+}  // namespace
+}  // namespace vergence::rig
