@@ -25,13 +25,16 @@ cv::Mat ClutterPainter::paintNoise(cv::Size size, double cell_px, double amplitu
   return noise;
 }
 
+// Base colour plus grey value noise, in 16 bit rather than float: rooms are big textures and
+// building one should not cost a second of page faults.
 void ClutterPainter::addPaint(cv::Mat& image, cv::Scalar base, double amplitude) {
-  cv::Mat noise = paintNoise(image.size(), 24, amplitude) + paintNoise(image.size(), 3, amplitude / 2);
-  cv::Mat noise3;
-  cv::merge(std::vector<cv::Mat>{noise, noise, noise}, noise3);
-  cv::Mat base_image(image.size(), CV_32FC3, base);
-  cv::Mat painted = base_image + noise3;
-  painted.convertTo(image, CV_8UC3);
+  cv::Mat noise = paintNoise(image.size(), 24, amplitude);
+  noise += paintNoise(image.size(), 3, amplitude / 2);
+  cv::Mat grey, noise3;
+  noise.convertTo(grey, CV_16S);
+  cv::merge(std::vector<cv::Mat>{grey, grey, grey}, noise3);
+  image.setTo(base);
+  cv::add(image, noise3, image, cv::noArray(), CV_8U);
 }
 
 cv::Rect ClutterPainter::freeRect(cv::Size wall, cv::Size size) {

@@ -27,7 +27,7 @@ FaceBillboard::Anchor FaceBillboard::astronautHeadAnchor() {
   // Calibrated once end to end (tests/data/PROVENANCE.md): rendered straight ahead at 150 to
   // 1500 mm, 640x480, haarcascade_frontalface_alt at 1.1 / 2 / Canny pruning on grey, and moved
   // until the mean box centre sat on the target and the mean box was 150 mm wide.
-  return {{92.6, 101.5}, 97.5};
+  return {{92.6, 101.5}, 99.2};
 }
 
 FaceBillboard FaceBillboard::astronautHead(const std::string& path, double face_width_mm) {

@@ -86,7 +86,12 @@ TEST(SimDetectRange, FoundAtEveryDistanceFrom150To1500mmAt640x480) {
 // the right eye sees the mirror image). With `near_too` false only the far end is searched.
 std::pair<double, double> detectableRange(const SceneRenderer& r, double blur, double noise,
                                           bool near_too = true) {
-  const auto found = [&](double z) { return sight(r, z, geometry::Eye::Left, blur, noise).has_value(); };
+  // A box on the target that is a face's size: very close, the cascade also fires on parts
+  // of the face (an eye and the nose), which is not seeing the face.
+  const auto found = [&](double z) {
+    const std::optional<Sighting> s = sight(r, z, geometry::Eye::Left, blur, noise);
+    return s && s->width_mm > 100 && s->width_mm < 225;
+  };
   double near = 600, far = 600;
   while (near_too && near > 40 && found(near / 1.05)) near /= 1.05;
   while (far < 8000 && found(far * 1.05)) far *= 1.05;
