@@ -7,13 +7,9 @@
 
 #include "vergence/maestro/error_bits.hpp"
 #include "vergence/maestro/target_encoding.hpp"
+#include "vergence/rig/on_exit.hpp"
 
 namespace vergence::maestro {
-namespace {
-constexpr double kPollPeriodS = 0.02;
-constexpr double kMaxNeutralWaitS = 3.0;  // never hold a shutdown longer than this
-constexpr double kSettleMarginS = 0.1;
-}  // namespace
 
 MaestroServoController::MaestroServoController(const ServosConfig& config, const rig::Clock& clock,
                                                ReconnectPolicy policy)
@@ -154,47 +150,6 @@ rig::ServoControllerStatus MaestroServoController::status() const {
   return status_;
 }
 
-void MaestroServoController::applyOnExit() {
-  switch (config_.on_exit) {
-    case OnExit::Hold:
-      return;
-    case OnExit::Neutral:
-      moveToNeutralAndWait();
-      [[fallthrough]];
-    case OnExit::Off:
-      relax();
-      return;
-  }
-}
-
-// Get Position tells when the pulses have arrived (speed limits ramp them); the horns follow
-// at their own slew rate, which no command reports, so that part is estimated.
-void MaestroServoController::moveToNeutralAndWait() {
-  const rig::JointPositions before = lastTargets();
-  rig::JointPositions neutral{};
-  double horn_travel_s = 0;
-  for (Joint joint : kAllJoints) {
-    const JointConfig& j = config_.joint(joint);
-    const int i = static_cast<int>(joint);
-    neutral[i] = j.neutral_qus;
-    const double from = before[i] != 0 ? before[i] : j.min_qus;  // off: the horn could be anywhere
-    const double rate = j.servo_speed_deg_s * j.qus_per_degree;
-    if (rate > 0) horn_travel_s = std::max(horn_travel_s, std::abs(j.neutral_qus - from) / rate);
-  }
-  if (!setTargets(neutral)) return;
-  const double start = clock_.now();
-  const double deadline = start + kMaxNeutralWaitS;
-  auto arrived = [&] {
-    return std::all_of(kAllJoints.begin(), kAllJoints.end(), [&](Joint joint) {
-      const auto at = position(joint);
-      return at && *at == neutral[static_cast<int>(joint)];
-    });
-  };
-  // Bounded by count too: a simulated clock does not move while we wait on it.
-  for (int polls = 0;
-       !arrived() && clock_.now() < deadline && polls < kMaxNeutralWaitS / kPollPeriodS; ++polls)
-    clock_.sleepUntil(clock_.now() + kPollPeriodS);
-  clock_.sleepUntil(std::min(deadline, clock_.now() + horn_travel_s + kSettleMarginS));
-}
+void MaestroServoController::applyOnExit() { rig::applyOnExit(*this, config_, clock_); }
 
 }  // namespace vergence::maestro

@@ -48,7 +48,6 @@ class MaestroServoController final : public rig::ServoController {
   std::optional<Bytes> queryLocked(const Bytes& bytes, std::size_t reply_size);
   void failedLocked(const SerialError& error);
   void setError(const std::string& error, bool connected);
-  void moveToNeutralAndWait();
 
   ServosConfig config_;
   Framing framing_;
