@@ -87,6 +87,18 @@ def owningPackage(path):
     return None
 
 
+def sigtermBlocked(pid):
+    """True once the process blocks SIGTERM (for sigwait), from /proc/PID/status's SigBlk mask."""
+    try:
+        with open(f"/proc/{pid}/status") as f:
+            for line in f:
+                if line.startswith("SigBlk:"):
+                    return bool(int(line.split()[1], 16) & (1 << (signal.SIGTERM - 1)))
+    except FileNotFoundError:
+        pass
+    return False
+
+
 def reroot(config, stage):
     """The container config with its image paths moved under the staged root."""
     config = copy.deepcopy(config)
@@ -354,6 +366,29 @@ class StagedRootTest(StagedFixture):
         self.assertNotEqual(self.healthcheck(port).returncode, 0)
         # compose runs the image with a read-only root: the server must not write into it.
         self.assertEqual(self.stagedTree(), before)
+
+    def testStopDuringStartUpEndsTheServer(self):
+        # `docker stop` right after `docker start`: SIGTERM while the server is still starting
+        # (its signal mask is in place, so the signal waits for sigwait) must still end it.
+        config = reroot(self.loadConfig("/etc/vergence/config.json"), self.stage)
+        config_path = os.path.join(self.folder.name, "stop-at-start.json")
+        with open(config_path, "w") as f:
+            json.dump(config, f)
+        process = subprocess.Popen([self.server, "--config", config_path, "--bind", "127.0.0.1",
+                                    "--port", str(freePort())], cwd=self.stage,
+                                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        self.addCleanup(self.stopIfRunning, process)
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while not sigtermBlocked(process.pid):
+            self.assertIsNone(process.poll(), "the server ended before blocking SIGTERM")
+            self.assertLess(time.monotonic(), deadline, "SIGTERM never blocked for sigwait")
+            time.sleep(0.001)
+        process.send_signal(signal.SIGTERM)
+        try:
+            code = process.wait(timeout=STOP_TIMEOUT_S)
+        except subprocess.TimeoutExpired:
+            self.fail(f"still running {STOP_TIMEOUT_S} s after a SIGTERM during start-up")
+        self.assertEqual(code, 0)
 
 
 class StagedHardwareConfigTest(StagedFixture):
