@@ -17,7 +17,7 @@ RUN cmake -S . -B /build -DVERGENCE_WERROR=ON -DVERGENCE_BUILD_TESTS=OFF -DVERGE
 # ---- runtime: Debian 12 again (slim: the same packages without docs and manuals) ----
 FROM debian:bookworm-slim AS runtime
 # The shared libraries vergence-server links (ldd + dpkg -S, checked by
-# tests/deploy/test_dockerfile.py), and opencv-data for the Haar cascades.
+# tests/deploy/test_staged_root.py), and opencv-data for the Haar cascades.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libopencv-core406 \
