@@ -15,7 +15,7 @@ build_packages=(
 # What the tests drive the server with: stream readers, a pty peer, the browser.
 test_packages=(
   ffmpeg socat curl python3 python3-yaml
-  chromium fonts-dejavu-core
+  chromium fonts-dejavu-core systemd
 )
 
 want=("${build_packages[@]}")
