@@ -50,9 +50,10 @@ int main() {
   const double room_only_ms = msPerCall([&] { sink = full.render(angles, geometry::Eye::Left, behind); });
   const double full_ms = msPerCall([&] { sink = full.render(angles, geometry::Eye::Left, target); });
   std::uint64_t n = 0;
+  const sim::SensorEffects sensor({640, 480}, 0.7, 2.0, 1);
   const double sensor_ms = msPerCall([&] {
     sink = full.render(angles, geometry::Eye::Left, target);
-    sim::applySensorEffects(sink, 0.7, 2.0, ++n);
+    sensor.apply(sink, ++n, 0);
   });
   config.sim.profile = "seed-like";
   auto rig = sim::makeSimulatedRig(config);

@@ -5,7 +5,6 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "vergence/sim/sensor_effects.hpp"
 
 namespace vergence::sim {
 
@@ -15,6 +14,8 @@ SimulatedStereoCamera::SimulatedStereoCamera(const SimulatedCameraSettings& sett
                                              rig::SimulatedClock* stepped_clock)
     : settings_(settings),
       renderer_(std::move(renderer)),
+      sensor_({renderer_->camera(geometry::Eye::Left).width(), renderer_->camera(geometry::Eye::Left).height()},
+              settings.blur_sigma, settings.noise_sigma, settings.seed),
       world_(std::move(world)),
       clock_(clock),
       stepped_clock_(stepped_clock) {
@@ -41,8 +42,7 @@ rig::StereoFrame SimulatedStereoCamera::renderAt(double time_s, std::uint64_t re
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& eyes) {
     for (int e = eyes.start; e < eyes.end; ++e) {
       cv::Mat image = renderer_->render(world.physical, static_cast<geometry::Eye>(e), world.target_mm);
-      applySensorEffects(image, settings_.blur_sigma, settings_.noise_sigma,
-                         frameNoiseSeed(settings_.seed, render_index, e));
+      sensor_.apply(image, render_index, e);
       rig::Frame& out = e == 0 ? frame.left : frame.right;
       out.image = image;
       out.timestamp_s = time_s;

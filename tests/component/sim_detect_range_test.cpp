@@ -46,7 +46,7 @@ std::optional<Sighting> sight(const SceneRenderer& r, double z, geometry::Eye ey
   const cv::Vec3d target(0, 0, z);
   const geometry::HeadAngles angles = *kHead.lookAt(target);
   cv::Mat image = r.render(angles, eye, target);
-  applySensorEffects(image, blur, noise, static_cast<std::uint64_t>(z));
+  SensorEffects(image.size(), blur, noise, 1).apply(image, static_cast<std::uint64_t>(z), 0);
   const cv::Point2d expected = *r.project(angles, eye, target);
   for (const cv::Rect& box : detectFaces(image)) {
     if (!cv::Rect2d(box).contains(expected)) continue;

@@ -77,8 +77,16 @@ TEST(SimRig, PlacedTargetAndItsTrueDepthForThePhysicalHead) {
   EXPECT_EQ(s.motion, "fixed");
   EXPECT_EQ(s.profile, "ideal");
   EXPECT_NEAR(s.true_depth_mm, 800, 1e-9);  // pan = tilt = 0: depth is z
-  // Pan 20 degrees and let the horn get there (500 deg/s: well under a second).
+  // Pan 20 degrees: one frame later (1/30 s at 500 deg/s) the horn is still on its way, and
+  // the frame shows it there; well under a second later it has arrived.
   r->servos().setTargets(neutralPlus(config, 20));
+  const auto moving = r->cameras().next(1);
+  const double mid_pan = r->physicalAngles(moving->left.timestamp_s).pan_deg;
+  EXPECT_GT(mid_pan, 5);
+  EXPECT_LT(mid_pan, 19);
+  const cv::Mat mid_view = r->renderer().render(r->physicalAngles(moving->left.timestamp_s),
+                                                geometry::Eye::Left, {100, -40, 800});
+  EXPECT_EQ(cv::norm(moving->left.image, mid_view, cv::NORM_INF), 0);
   for (int i = 0; i < 30; ++i) r->cameras().next(1);
   s = r->simulationState();
   const double pan = s.physical.pan_deg * M_PI / 180;

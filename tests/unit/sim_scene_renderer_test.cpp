@@ -78,17 +78,32 @@ TEST(SimSensorEffects, OffIsExactAndOnIsRepeatable) {
   cv::Mat image(30, 40, CV_8UC3);
   cv::randu(image, 0, 255);
   cv::Mat same = image.clone();
-  applySensorEffects(same, 0, 0, 1);
+  const SensorEffects off(image.size(), 0, 0, 1);
+  EXPECT_FALSE(off.active());
+  off.apply(same, 1, 0);
   EXPECT_EQ(cv::norm(same, image, cv::NORM_INF), 0);
-  cv::Mat a = image.clone(), b = image.clone(), c = image.clone();
-  applySensorEffects(a, 0.8, 2.0, 42);
-  applySensorEffects(b, 0.8, 2.0, 42);
-  applySensorEffects(c, 0.8, 2.0, 43);
-  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);
-  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0);
+  const SensorEffects on(image.size(), 0.8, 2.0, 42), twin(image.size(), 0.8, 2.0, 42);
+  cv::Mat a = image.clone(), b = image.clone(), c = image.clone(), d = image.clone();
+  on.apply(a, 7, 0);
+  twin.apply(b, 7, 0);
+  on.apply(c, 8, 0);
+  on.apply(d, 7, 1);
+  EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0);  // same seed, frame and eye: same noise
+  EXPECT_GT(cv::norm(a, c, cv::NORM_INF), 0);  // next frame: other noise
+  EXPECT_GT(cv::norm(a, d, cv::NORM_INF), 0);  // other eye: other noise
   EXPECT_GT(cv::norm(a, image, cv::NORM_L1) / image.total(), 1.0);
-  EXPECT_NE(frameNoiseSeed(1, 5, 0), frameNoiseSeed(1, 5, 1));
-  EXPECT_NE(frameNoiseSeed(1, 5, 0), frameNoiseSeed(1, 6, 0));
+}
+
+TEST(SimSensorEffects, NoiseHasTheConfiguredSigma) {
+  const cv::Mat grey(120, 160, CV_8UC3, cv::Scalar::all(128));
+  cv::Mat noisy = grey.clone();
+  SensorEffects(grey.size(), 0, 3.0, 9).apply(noisy, 3, 0);
+  cv::Mat difference;
+  cv::subtract(noisy, grey, difference, cv::noArray(), CV_32F);
+  cv::Scalar mean, sigma;
+  cv::meanStdDev(difference.reshape(1), mean, sigma);
+  EXPECT_NEAR(mean[0], 0, 0.1);
+  EXPECT_NEAR(sigma[0], 3.0, 0.15);
 }
 
 }  // namespace

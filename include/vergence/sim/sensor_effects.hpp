@@ -8,12 +8,26 @@
 
 namespace vergence::sim {
 
-// Gaussian blur of `blur_sigma` px (0: none), then Gaussian noise of `noise_sigma` grey levels
-// per pixel and channel (0: none), drawn from `noise_seed`.
-void applySensorEffects(cv::Mat& image, double blur_sigma, double noise_sigma,
-                        std::uint64_t noise_seed);
+class SensorEffects {
+ public:
+  // Gaussian blur of `blur_sigma` px and Gaussian noise of `noise_sigma` grey levels per pixel
+  // and channel (0: none) for BGR 8-bit frames of `size`.
+  SensorEffects(cv::Size size, double blur_sigma, double noise_sigma, unsigned seed);
 
-// A seed for one eye's frame, mixed so neighbouring frames get unrelated noise.
-std::uint64_t frameNoiseSeed(unsigned sim_seed, std::uint64_t sequence, int eye);
+  // `frame` and `eye` pick the noise: the same pair always gets the same noise. The noise is
+  // a window of a bank twice the frame's size drawn once, at a place chosen per frame, since
+  // drawing a frame's worth of Gaussian numbers costs as much as rendering the frame.
+  void apply(cv::Mat& image, std::uint64_t frame, int eye) const;
+
+  bool active() const { return blur_sigma_ > 0 || noise_sigma_ > 0; }
+  double blurSigma() const { return blur_sigma_; }
+  double noiseSigma() const { return noise_sigma_; }
+
+ private:
+  double blur_sigma_;
+  double noise_sigma_;
+  unsigned seed_;
+  cv::Mat bank_;  // CV_16SC3, 2x the frame in each direction; empty without noise
+};
 
 }  // namespace vergence::sim

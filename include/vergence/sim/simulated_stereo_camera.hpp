@@ -18,6 +18,7 @@
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/stereo_camera.hpp"
 #include "vergence/sim/scene_renderer.hpp"
+#include "vergence/sim/sensor_effects.hpp"
 
 namespace vergence::sim {
 
@@ -62,6 +63,7 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
 
   SimulatedCameraSettings settings_;
   std::shared_ptr<const SceneRenderer> renderer_;
+  SensorEffects sensor_;
   WorldAt world_;
   const rig::Clock& clock_;
   rig::SimulatedClock* stepped_clock_;
