@@ -1,0 +1,97 @@
+// The control loop on the simulated head tracking a figure-eight: cycles per second and time
+// per cycle in stepped simulation; cycles per second, capture-to-command latency (median,
+// p99) and the share of frames dropped in real-time simulation (30 fps, two 640x480 eyes).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "vergence/loop/control_loop.hpp"
+#include "vergence/loop/experiment.hpp"
+#include "vergence/sim/simulated_rig.hpp"
+
+using namespace vergence;
+
+namespace {
+
+Config benchConfig(bool realtime) {
+  Config config;
+  config.sim.realtime = realtime;
+  config.sim.target.motion = SimMotion::FigureEight;
+  config.sim.target.position_mm = {0, 0, 600};
+  config.sim.target.width_mm = 300;
+  config.sim.target.height_mm = 150;
+  config.sim.target.speed_mm_s = 100;
+  config.sim.face_image = std::string(VERGENCE_TEST_DATA_DIR) + "/astronaut-head.png";
+  return config;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+}
+
+void stepped(int cycles) {
+  const Config config = benchConfig(false);
+  auto rig = sim::makeSimulatedRig(config);
+  loop::ControlLoop loop(config, *rig, nullptr);
+  for (int i = 0; i < 30; ++i) loop.step(1.0);  // acquire first
+  std::vector<double> ms;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < cycles; ++i) {
+    const auto t = std::chrono::steady_clock::now();
+    loop.step(1.0);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count());
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto status = loop.status();
+  std::printf("stepped: %d cycles in %.2f s = %.1f cycles/s (render + detect + control), "
+              "per cycle median %.1f ms, p99 %.1f ms; detection last cycle %.1f ms; "
+              "settling frames %llu of %llu; target %s\n",
+              cycles, s, cycles / s, percentile(ms, 0.5), percentile(ms, 0.99), status.detect_ms,
+              static_cast<unsigned long long>(status.frames_skipped_settling),
+              static_cast<unsigned long long>(status.frame), status.target.c_str());
+}
+
+void realtime(double seconds) {
+  const Config config = benchConfig(true);
+  auto rig = sim::makeSimulatedRig(config);
+  loop::ControlLoop loop(config, *rig, nullptr);
+  loop.start();
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // acquire first
+  const auto first = loop.status();
+  std::vector<double> latency;
+  std::uint64_t last_frame = first.frame;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < end) {
+    const auto s = loop.status();
+    if (s.frame != last_frame && !s.settling) latency.push_back(s.latency_ms);
+    last_frame = s.frame;
+    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+  }
+  const auto last = loop.status();
+  loop.stop();
+  const double frames = static_cast<double>(last.frame - first.frame);
+  const double delivered = static_cast<double>(last.cameras.left.frames - first.cameras.left.frames);
+  const double dropped = static_cast<double>(last.cameras.left.dropped - first.cameras.left.dropped +
+                                             last.cameras.right.dropped - first.cameras.right.dropped);
+  std::printf("real time (30 fps): %.1f cycles/s over %.0f s, loop_hz %.1f; capture-to-command "
+              "latency median %.1f ms, p99 %.1f ms (%zu samples); frames dropped %.1f %% "
+              "(%.0f of %.0f per eye); target %s\n",
+              frames / seconds, seconds, last.loop_hz, percentile(latency, 0.5),
+              percentile(latency, 0.99), latency.size(),
+              delivered > 0 ? 100.0 * dropped / (2 * delivered) : 0.0, dropped / 2, delivered,
+              last.target.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int cycles = argc > 1 ? std::atoi(argv[1]) : 300;
+  const double seconds = argc > 2 ? std::atof(argv[2]) : 10;
+  stepped(cycles);
+  realtime(seconds);
+  return 0;
+}

@@ -1,0 +1,159 @@
+// The loop's commands and status as the API sees them: what each mode allows, bad input,
+// recenter in every mode, jog and look in manual mode, and the /api/status document.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "loop_test_support.hpp"
+#include "vergence/loop/experiment.hpp"
+
+namespace vergence::loop {
+namespace {
+
+using testing::SimLoop;
+using testing::steppedConfig;
+
+void stepFrames(ControlLoop& loop, int n) {
+  for (int i = 0; i < n; ++i) loop.step(1.0);
+}
+
+TEST(LoopCommands, JogAndLookAreForManualModeOnly) {
+  SimLoop sim(steppedConfig(100, "geometric"));
+  EXPECT_EQ(sim.loop.jog(Joint::Pan, 5).code, CommandResult::Code::Conflict);
+  EXPECT_EQ(sim.loop.lookAt({0, 0, 500}).code, CommandResult::Code::Conflict);
+  EXPECT_EQ(sim.loop.lookAtPixel(geometry::Eye::Left, {100, 100}, 500.0).code,
+            CommandResult::Code::Conflict);
+  ASSERT_TRUE(sim.loop.setMode("manual").isOk());
+  EXPECT_EQ(sim.loop.status().mode, "manual");  // at once, before the loop applies it
+  EXPECT_TRUE(sim.loop.jog(Joint::Pan, 5).isOk());
+  stepFrames(sim.loop, 2);
+  const LoopStatus s = sim.loop.status();
+  EXPECT_NEAR(s.servos[0].angle_deg, 5, 0.05);
+  EXPECT_EQ(s.servos[0].position_qus, 5984 + static_cast<int>(std::lround(5 * 44.8)));
+}
+
+TEST(LoopCommands, BadInputIsABadRequest) {
+  SimLoop sim(steppedConfig(100, "manual"));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(sim.loop.jog(Joint::Left, nan).code, CommandResult::Code::BadRequest);
+  EXPECT_EQ(sim.loop.jog(Joint::Left, inf).code, CommandResult::Code::BadRequest);
+  EXPECT_EQ(sim.loop.lookAt({0, nan, 500}).code, CommandResult::Code::BadRequest);
+  EXPECT_EQ(sim.loop.lookAt({0, 0, -5}).code, CommandResult::Code::BadRequest);
+  EXPECT_EQ(sim.loop.lookAtPixel(geometry::Eye::Left, {5000, 10}, std::nullopt).code,
+            CommandResult::Code::BadRequest);
+  const CommandResult mode = sim.loop.setMode("psychic");
+  EXPECT_EQ(mode.code, CommandResult::Code::BadRequest);
+  for (const std::string& valid : ControlLoop::modes()) {
+    EXPECT_NE(mode.detail.find(valid), std::string::npos) << mode.detail;
+  }
+  EXPECT_EQ(sim.loop.status().mode, "manual");
+}
+
+TEST(LoopCommands, JogIsClampedAndFlaggedAtTheLimit) {
+  SimLoop sim(steppedConfig(100, "manual"));
+  ASSERT_TRUE(sim.loop.jog(Joint::Tilt, 200).isOk());
+  stepFrames(sim.loop, 2);
+  const LoopStatus s = sim.loop.status();
+  const JointConfig& tilt = sim.config.servos.joint(Joint::Tilt);
+  EXPECT_GE(s.servos[1].position_qus, tilt.min_qus);
+  EXPECT_LE(s.servos[1].position_qus, tilt.max_qus);
+  EXPECT_TRUE(s.servos[1].at_limit);
+}
+
+TEST(LoopCommands, RecenterWorksInEveryModeAndTheControllerStartsAgain) {
+  SimLoop sim(steppedConfig(100, "geometric"));
+  ASSERT_TRUE(fixateOn(sim.loop, *sim.rig, {150, 0, 400}).converged);
+  EXPECT_NE(sim.loop.status().servos[0].position_qus, 5984);
+  ASSERT_TRUE(sim.loop.recenter().isOk());
+  sim.loop.step(1.0);
+  LoopStatus s = sim.loop.status();
+  for (Joint j : kAllJoints) {
+    EXPECT_EQ(s.servos[static_cast<int>(j)].position_qus, sim.config.servos.joint(j).neutral_qus);
+  }
+  // From neutral the geometric controller fixates the face again.
+  const FixationResult again = fixateOn(sim.loop, *sim.rig, {150, 0, 400});
+  EXPECT_TRUE(again.converged);
+  ASSERT_TRUE(sim.loop.setMode("manual").isOk());
+  ASSERT_TRUE(sim.loop.recenter().isOk());
+  stepFrames(sim.loop, 2);
+  s = sim.loop.status();
+  EXPECT_EQ(s.servos[0].position_qus, sim.config.servos.joint(Joint::Pan).neutral_qus);
+}
+
+TEST(LoopCommands, LookAtInManualModeFixatesThePoint) {
+  SimLoop sim(steppedConfig(100, "manual"));
+  ASSERT_TRUE(sim.loop.lookAt({0, 0, 500}).isOk());
+  stepFrames(sim.loop, 2);
+  const LoopStatus s = sim.loop.status();
+  const double vergence = std::atan2(50, 500) * 180 / M_PI;
+  EXPECT_NEAR(s.servos[2].angle_deg, vergence, 0.03);
+  EXPECT_NEAR(s.servos[3].angle_deg, vergence, 0.03);
+}
+
+TEST(LoopCommands, FixateOnCommandIsOneFixationThenHold) {
+  Config config = steppedConfig(100, "geometric");
+  config.control.geometric_trigger = GeometricTrigger::OnCommand;
+  SimLoop sim(config);
+  sim.rig->placeTarget({0, 0, 450});
+  stepFrames(sim.loop, 5);
+  EXPECT_EQ(sim.loop.status().fixations, 0u);
+  ASSERT_TRUE(sim.loop.fixate().isOk());
+  stepFrames(sim.loop, 10);
+  const LoopStatus s = sim.loop.status();
+  EXPECT_EQ(s.fixations, 1u);
+  EXPECT_EQ(s.servos[2].moves, 1u);
+  EXPECT_EQ(s.servos[3].moves, 1u);
+  ASSERT_TRUE(sim.loop.setMode("manual").isOk());
+  EXPECT_EQ(sim.loop.fixate().code, CommandResult::Code::Conflict);
+}
+
+TEST(LoopCommands, StatusDocumentHasTheContractsFields) {
+  SimLoop sim(steppedConfig(100, "geometric"));
+  nlohmann::json before = toJson(sim.loop.status());
+  EXPECT_TRUE(before["depth_mm"].is_null());
+  EXPECT_TRUE(before["fixation_mm"].is_null());
+  ASSERT_TRUE(fixateOn(sim.loop, *sim.rig, {0, 0, 600}).converged);
+  const nlohmann::json j = toJson(sim.loop.status());
+  EXPECT_EQ(j["mode"], "geometric");
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_GT(j["frame"].get<int>(), 0);
+  EXPECT_GT(j["loop_hz"].get<double>(), 20);
+  EXPECT_NEAR(j["depth_mm"].get<double>(), 600, 10);
+  EXPECT_NEAR(j["fixation_mm"]["z"].get<double>(), 600, 10);
+  for (const char* joint : {"pan", "tilt", "left", "right"}) {
+    EXPECT_TRUE(j["servos"][joint]["position_qus"].is_number_integer()) << joint;
+    EXPECT_TRUE(j["servos"][joint]["angle_deg"].is_number()) << joint;
+  }
+  for (const char* eye : {"left", "right"}) {
+    for (const char* key : {"x", "y", "w", "h"}) EXPECT_TRUE(j["faces"][eye][key].is_number());
+  }
+  EXPECT_EQ(j["target"], "tracking");
+  EXPECT_TRUE(j["cameras"]["simulated"].get<bool>());
+  const auto history = sim.loop.depthHistory();
+  ASSERT_FALSE(history.empty());
+  EXPECT_NEAR(toJson(history.back())["depth_mm"].get<double>(), 600, 10);
+}
+
+TEST(LoopCommands, RunsOnItsOwnThread) {
+  Config config = steppedConfig(100, "geometric");
+  SimLoop sim(config);
+  sim.loop.start();
+  // Stepped simulation on the loop thread: as fast as it goes; wait for frames to count.
+  for (int i = 0; i < 400 && sim.loop.status().frame < 10; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  }
+  EXPECT_GE(sim.loop.status().frame, 10u);
+  EXPECT_TRUE(sim.loop.setMode("manual").isOk());
+  sim.loop.stop();
+  const auto frames = sim.loop.status().frame;
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(sim.loop.status().frame, frames);
+}
+
+}  // namespace
+}  // namespace vergence::loop
