@@ -53,6 +53,30 @@ cv::Rect pixelBounds(const std::vector<cv::Point2d>& outline) {
                   cv::Point(whole(std::ceil(x1)) + 1, whole(std::ceil(y1)) + 1));
 }
 
+// The pyramid level whose texels are about one pixel in the middle of the plane's box.
+int mipLevel(const TexturedPlane& plane, const cv::Matx33d& to_image, const cv::Rect& roi) {
+  const cv::Point2d middle(roi.x + roi.width / 2.0, roi.y + roi.height / 2.0);
+  const double texels_per_pixel = minification(to_image.inv(), middle);
+  const int top_level = static_cast<int>(plane.pyramid.size()) - 1;
+  // Seen edge on, the map is singular: any level will do, and a NaN must not reach the cast.
+  if (!std::isfinite(texels_per_pixel)) return 0;
+  const int level = static_cast<int>(std::floor(std::log2(std::clamp(texels_per_pixel, 1.0, 1e6))));
+  return std::clamp(level, 0, top_level);
+}
+
+// The pixels of `roi` inside the outline (pixel edges), rasterised with sub-pixel vertices.
+cv::Mat outlineMask(const std::vector<cv::Point2d>& outline, const cv::Rect& roi) {
+  constexpr int kShift = 4;
+  std::vector<cv::Point> polygon;
+  for (const cv::Point2d& p : outline) {
+    polygon.emplace_back(static_cast<int>(std::lround((p.x - 0.5 - roi.x) * (1 << kShift))),
+                         static_cast<int>(std::lround((p.y - 0.5 - roi.y) * (1 << kShift))));
+  }
+  cv::Mat mask(roi.size(), CV_8UC1, cv::Scalar(0));
+  cv::fillConvexPoly(mask, polygon, cv::Scalar(255), cv::LINE_8, kShift);
+  return mask;
+}
+
 }  // namespace
 
 SceneRenderer::SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
@@ -97,10 +121,7 @@ void SceneRenderer::drawPlane(cv::Mat& image, const TexturedPlane& plane,
   const cv::Vec3d cu = rt * plane.u_step, cv_ = rt * plane.v_step, co = rt * (plane.origin - eye_pose.position);
   const cv::Matx33d to_image = k * cv::Matx33d(cu[0], cv_[0], co[0], cu[1], cv_[1], co[1], cu[2], cv_[2], co[2]);
 
-  const cv::Point2d middle(roi.x + roi.width / 2.0, roi.y + roi.height / 2.0);
-  const double texels_per_pixel = minification(to_image.inv(), middle);
-  const int top_level = static_cast<int>(plane.pyramid.size()) - 1;
-  const int level = std::clamp(static_cast<int>(std::floor(std::log2(std::max(1.0, texels_per_pixel)))), 0, top_level);
+  const int level = mipLevel(plane, to_image, roi);
   const cv::Mat& texture = plane.pyramid[static_cast<std::size_t>(level)];
 
   // warpPerspective speaks pixel centres. cv::pyrDown puts level-L centre i on level-0 centre
@@ -115,14 +136,7 @@ void SceneRenderer::drawPlane(cv::Mat& image, const TexturedPlane& plane,
   // the backward extensions of rays with the part behind the eye.
   cv::Mat warped;
   cv::warpPerspective(texture, warped, h, roi.size(), cv::INTER_LINEAR, cv::BORDER_REPLICATE);
-  constexpr int kShift = 4;
-  std::vector<cv::Point> polygon;
-  for (const cv::Point2d& p : outline) {
-    polygon.emplace_back(static_cast<int>(std::lround((p.x - 0.5 - roi.x) * (1 << kShift))),
-                         static_cast<int>(std::lround((p.y - 0.5 - roi.y) * (1 << kShift))));
-  }
-  cv::Mat mask(roi.size(), CV_8UC1, cv::Scalar(0));
-  cv::fillConvexPoly(mask, polygon, cv::Scalar(255), cv::LINE_8, kShift);
+  const cv::Mat mask = outlineMask(outline, roi);
   cv::Mat target = image(roi);
   warped.copyTo(target, mask);
 }

@@ -58,6 +58,10 @@ std::string faceImagePath(const SimConfig& sim) {
 
 SimulatedRig::SimulatedRig(const Config& config)
     : config_(config), profile_(ErrorProfile::fromConfig(config)) {
+  if (!(config.cameras.fps > 0)) throw std::invalid_argument("cameras.fps: must be positive");
+  if (config.cameras.width <= 0 || config.cameras.height <= 0) {
+    throw std::invalid_argument("cameras.width, cameras.height: must be positive");
+  }
   if (config.sim.realtime) {
     steady_clock_ = std::make_unique<rig::SteadyClock>();
     clock_ = steady_clock_.get();
