@@ -6,6 +6,7 @@
 
 #include <random>
 
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
@@ -143,6 +144,21 @@ TEST(SimDetectRange, TheRoomAloneSometimesFoolsTheCascade) {
               false_faces);
   EXPECT_GE(fooled, 1);            // real rooms fool it now and then
   EXPECT_LE(fooled, kViews / 2);   // but not so often that tracking means nothing
+}
+
+TEST(SimDetectRange, AnAnchorMeasuredOnThePhotoAgreesWithTheCalibratedOne) {
+  // What a custom sim.face_image gets (the cascade on the photo at a few scales) is close to
+  // what the end-to-end calibration of the default photo found.
+  const cv::Mat photo = cv::imread(kFace, cv::IMREAD_COLOR);
+  const FaceBillboard::Anchor measured = FaceBillboard::measureAnchor(
+      photo, std::string(VERGENCE_CASCADE_DIR) + "/haarcascade_frontalface_alt.xml");
+  const FaceBillboard::Anchor stored = FaceBillboard::astronautHeadAnchor();
+  EXPECT_LT(cv::norm(measured.centre - stored.centre), 1.5);
+  EXPECT_NEAR(measured.box_width_px, stored.box_width_px, 0.05 * stored.box_width_px);
+  const cv::Mat blank(100, 100, CV_8UC3, cv::Scalar::all(128));
+  EXPECT_THROW(FaceBillboard::measureAnchor(blank, std::string(VERGENCE_CASCADE_DIR) +
+                                                       "/haarcascade_frontalface_alt.xml"),
+               std::runtime_error);
 }
 
 }  // namespace
