@@ -64,15 +64,22 @@ void realtime(double seconds) {
   const auto first = loop.status();
   std::vector<double> latency;
   std::uint64_t last_frame = first.frame;
+  std::uint64_t changes = 0, settling = 0;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) {
     const auto s = loop.status();
-    if (s.frame != last_frame && !s.settling) latency.push_back(s.latency_ms);
+    if (s.frame != last_frame) {
+      ++changes;
+      settling += s.settling;
+      if (!s.settling) latency.push_back(s.latency_ms);
+    }
     last_frame = s.frame;
     std::this_thread::sleep_for(std::chrono::milliseconds(3));
   }
   const auto last = loop.status();
   loop.stop();
+  std::printf("  (%llu status changes seen, %llu of them settling)\n",
+              static_cast<unsigned long long>(changes), static_cast<unsigned long long>(settling));
   const double frames = static_cast<double>(last.frame - first.frame);
   const double delivered = static_cast<double>(last.cameras.left.frames - first.cameras.left.frames);
   const double dropped = static_cast<double>(last.cameras.left.dropped - first.cameras.left.dropped +
