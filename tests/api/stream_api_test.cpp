@@ -1,5 +1,10 @@
 // MJPEG streams, snapshots, the mjpg-streamer URLs and Server-Sent Events over loopback; the
 // streams also read by OpenCV's VideoCapture (FFmpeg backend), several clients at once.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <set>
 #include <thread>
 
@@ -180,6 +185,31 @@ TEST_F(StreamApi, SeveralOpenCvClientsAtOnce) {
     }
   }
   for (std::size_t i = 0; i < decoded.size(); ++i) EXPECT_EQ(decoded[i], 10) << "client " << i;
+}
+
+}  // namespace
+}  // namespace vergence::testing
+
+namespace vergence::testing {
+namespace {
+
+// A client that asks for a stream and never reads: the server's writes to it back up, yet the
+// other clients get their frames and the loop goes on.
+TEST_F(StreamApi, AStalledClientHoldsUpNobody) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  const int small = 4096;
+  ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof small);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port()));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string get = "GET /stream/stereo.mjpg?quality=95 HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  ASSERT_EQ(::send(fd, get.data(), get.size(), 0), static_cast<ssize_t>(get.size()));
+  const auto frame_before = request(port(), "GET", "/api/status").body["frame"].get<std::uint64_t>();
+  expectFrames(readMjpeg(port(), "/stream/left.mjpg", 6), 6, {320, 240});
+  EXPECT_GT(request(port(), "GET", "/api/status").body["frame"].get<std::uint64_t>(), frame_before);
+  ::close(fd);
 }
 
 }  // namespace
