@@ -41,6 +41,7 @@ MovePlan planMove(const ServosConfig& servos, const rig::JointPositions& current
   for (Joint joint : kAllJoints) {
     const int i = static_cast<int>(joint);
     const JointConfig& config = servos.joint(joint);
+    if (!std::isfinite(angleOf(command.angles, joint))) continue;  // a degenerate solution: hold
     bool limited = false;
     const int wanted =
         geometry::angleToClampedPosition(config, angleOf(command.angles, joint), &limited);

@@ -27,19 +27,21 @@ cv::Rect FaceTracker::windowFor(const FacePrediction& p, cv::Size frame) {
   // The whole face must fit: half its largest plausible size plus three sigmas of position,
   // and a margin for the detector's box jitter.
   const double half_face = 0.5 * (p.size + 3 * p.size_sigma) * 1.2;
-  const double hx = half_face + 3 * p.centre_sigma.x + 6;
-  const double hy = half_face + 3 * p.centre_sigma.y + 6;
-  const cv::Rect window(static_cast<int>(std::floor(p.centre.x - hx)),
-                        static_cast<int>(std::floor(p.centre.y - hy)),
+  // Clamped: a track coasting for long has a huge uncertainty, and a frame is all there is.
+  const double limit = 2.0 * std::max(frame.width, frame.height);
+  const double hx = std::min(limit, half_face + 3 * p.centre_sigma.x + 6);
+  const double hy = std::min(limit, half_face + 3 * p.centre_sigma.y + 6);
+  const cv::Point2d c(std::clamp(p.centre.x, -limit, limit), std::clamp(p.centre.y, -limit, limit));
+  const cv::Rect window(static_cast<int>(std::floor(c.x - hx)), static_cast<int>(std::floor(c.y - hy)),
                         static_cast<int>(std::ceil(2 * hx)), static_cast<int>(std::ceil(2 * hy)));
   return window & cv::Rect(0, 0, frame.width, frame.height);
 }
 
 std::pair<int, int> FaceTracker::sizeRangeFor(const FacePrediction& p) {
   // Matching scales only: a scale step of the detector (10 %) either side at least.
-  const double spread = 3 * p.size_sigma;
+  const double spread = std::min(3 * p.size_sigma, 4 * p.size);
   const int low = static_cast<int>(std::floor(std::max(1.0, (p.size - spread) / 1.25)));
-  const int high = static_cast<int>(std::ceil((p.size + spread) * 1.25));
+  const int high = static_cast<int>(std::ceil(std::min(1e5, (p.size + spread) * 1.25)));
   return {low, high};
 }
 

@@ -1,6 +1,7 @@
 // From angles to servo targets: clamping, and the deadband policies.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 #include "vergence/control/move_planner.hpp"
@@ -82,6 +83,17 @@ TEST(MovePlanner, NeverOutsideTheLimits) {
     EXPECT_LE(plan.now[i], servos.joint(j).max_qus);
     EXPECT_TRUE(plan.at_limit[i]);
   }
+}
+
+TEST(MovePlanner, ANonFiniteAngleHoldsItsJoint) {
+  const ServosConfig servos = defaultServos();
+  const rig::JointPositions now{5984, 5984, 6100, 5984};
+  ControlCommand command;
+  command.angles = anglesOf(servos, {6200, 5984, 6100, 5984});
+  command.angles.left_deg = std::nan("");
+  const auto plan = planMove(servos, now, command);
+  EXPECT_EQ(plan.now[2], 6100);
+  EXPECT_EQ(plan.now[0], 6200);
 }
 
 TEST(MovePlanner, AnglesRoundTripThroughPositions) {

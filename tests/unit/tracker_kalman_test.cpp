@@ -68,5 +68,14 @@ TEST(FaceTracker, SizeRangeCoversAScaleStepEachWayButNotEverySize) {
   EXPECT_LT(high, 200);
 }
 
+TEST(FaceTracker, AHugeUncertaintyStillGivesAWindowInsideTheFrame) {
+  const FacePrediction p{{1e7, -1e7}, 80, {1e8, 1e8}, 1e6};
+  const cv::Rect window = FaceTracker::windowFor(p, {640, 480});
+  EXPECT_TRUE((window & cv::Rect(0, 0, 640, 480)) == window);
+  const auto [low, high] = FaceTracker::sizeRangeFor(p);
+  EXPECT_GE(low, 1);
+  EXPECT_LE(high, 100000);
+}
+
 }  // namespace
 }  // namespace vergence::vision
