@@ -46,9 +46,12 @@ int main() {
   const cv::Mat frame = full.render(angles, geometry::Eye::Left, target);
   cv::Mat sink;
   const double copy_ms = msPerCall([&] { sink = frame.clone(); });
-  const double face_ms = msPerCall([&] { sink = face_only.render(angles, geometry::Eye::Left, target); });
-  const double room_only_ms = msPerCall([&] { sink = full.render(angles, geometry::Eye::Left, behind); });
-  const double full_ms = msPerCall([&] { sink = full.render(angles, geometry::Eye::Left, target); });
+  const double face_ms =
+      msPerCall([&] { sink = face_only.render(angles, geometry::Eye::Left, target); });
+  const double room_only_ms =
+      msPerCall([&] { sink = full.render(angles, geometry::Eye::Left, behind); });
+  const double full_ms =
+      msPerCall([&] { sink = full.render(angles, geometry::Eye::Left, target); });
   std::uint64_t n = 0;
   const sim::SensorEffects sensor({640, 480}, 0.7, 2.0, 1);
   const double sensor_ms = msPerCall([&] {
@@ -60,7 +63,8 @@ int main() {
   rig->placeTarget(target);
   const double pair_ms = msPerCall([&] { rig->simulatedCameras().renderAt(0, ++n); });
 
-  std::printf("render bench, 640x480 BGR, one eye unless noted (ms per frame; ratio to a frame copy)\n");
+  std::printf(
+      "render bench, 640x480 BGR, one eye unless noted (ms per frame; ratio to a frame copy)\n");
   std::printf("  baseline: cv::Mat clone           %8.3f ms   1.0\n", copy_ms);
   const auto row = [&](const char* name, double ms) {
     std::printf("  %-33s %8.3f ms  %6.1f\n", name, ms, ms / copy_ms);

@@ -58,8 +58,7 @@ double ErrorProfile::trueHfovDeg(double configured_hfov_deg, geometry::Eye eye) 
   return configured_hfov_deg + hfov_error_deg[static_cast<int>(eye)];
 }
 
-double ErrorProfile::physicalAngle(const JointConfig& nominal, Joint joint,
-                                   double horn_qus) const {
+double ErrorProfile::physicalAngle(const JointConfig& nominal, Joint joint, double horn_qus) const {
   const int j = static_cast<int>(joint);
   const double true_qus_per_degree = nominal.qus_per_degree * (1.0 + scale_error[j]);
   return nominal.direction * (horn_qus - nominal.neutral_qus) / true_qus_per_degree +

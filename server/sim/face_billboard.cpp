@@ -2,12 +2,11 @@
 #include "vergence/sim/face_billboard.hpp"
 
 #include <algorithm>
-#include <stdexcept>
-#include <vector>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+#include <stdexcept>
+#include <vector>
 
 namespace vergence::sim {
 
@@ -54,9 +53,8 @@ FaceBillboard::Anchor FaceBillboard::measureAnchor(const cv::Mat& photo,
     cascade.detectMultiScale(grey, boxes, 1.1, 2, cv::CASCADE_DO_CANNY_PRUNING, {20, 20});
     if (boxes.empty()) continue;
     // The largest box is the face; smaller ones are false hits inside the photo.
-    const cv::Rect box = *std::max_element(boxes.begin(), boxes.end(), [](auto& a, auto& b) {
-      return a.area() < b.area();
-    });
+    const cv::Rect box = *std::max_element(boxes.begin(), boxes.end(),
+                                           [](auto& a, auto& b) { return a.area() < b.area(); });
     centre_sum += cv::Point2d((box.x + box.width / 2.0 - kMargin) / scale,
                               (box.y + box.height / 2.0 - kMargin) / scale);
     width_sum += box.width / scale;

@@ -22,7 +22,7 @@ cv::Size texels(double width_mm, double height_mm) {
 // A wall one texel larger all round than its place in the box, so that neighbouring walls
 // overlap at the seams instead of leaving a dotted line of unpainted pixels between them.
 TexturedPlane roomWall(const cv::Mat& texture, const cv::Vec3d& origin, const cv::Vec3d& u,
-                   const cv::Vec3d& v) {
+                       const cv::Vec3d& v) {
   cv::Mat padded;
   cv::copyMakeBorder(texture, padded, 1, 1, 1, 1, cv::BORDER_REPLICATE);
   return TexturedPlane::make(padded, origin - u - v, u, v);
@@ -37,23 +37,23 @@ Scene Scene::room(unsigned seed) {
   Scene scene;
   auto& p = scene.planes_;
   // Each wall's texture reads left to right as seen from inside the room.
-  p.push_back(roomWall(paint.wall(texels(width, height), 7, true),
-                                  {kLeft, kCeiling, kFront}, {s, 0, 0}, {0, s, 0}));
-  p.push_back(roomWall(paint.wall(texels(depth, height), 6, false),
-                                  {kLeft, kCeiling, kBack}, {0, 0, s}, {0, s, 0}));
-  p.push_back(roomWall(paint.wall(texels(depth, height), 6, true),
-                                  {kRight, kCeiling, kFront}, {0, 0, -s}, {0, s, 0}));
-  p.push_back(roomWall(paint.wall(texels(width, height), 4, false),
-                                  {kRight, kCeiling, kBack}, {-s, 0, 0}, {0, s, 0}));
-  p.push_back(roomWall(paint.floor(texels(width, depth)),
-                                  {kLeft, kFloor, kFront}, {s, 0, 0}, {0, 0, -s}));
-  p.push_back(roomWall(paint.ceiling(texels(width, depth)),
-                                  {kLeft, kCeiling, kBack}, {s, 0, 0}, {0, 0, s}));
+  p.push_back(roomWall(paint.wall(texels(width, height), 7, true), {kLeft, kCeiling, kFront},
+                       {s, 0, 0}, {0, s, 0}));
+  p.push_back(roomWall(paint.wall(texels(depth, height), 6, false), {kLeft, kCeiling, kBack},
+                       {0, 0, s}, {0, s, 0}));
+  p.push_back(roomWall(paint.wall(texels(depth, height), 6, true), {kRight, kCeiling, kFront},
+                       {0, 0, -s}, {0, s, 0}));
+  p.push_back(roomWall(paint.wall(texels(width, height), 4, false), {kRight, kCeiling, kBack},
+                       {-s, 0, 0}, {0, s, 0}));
+  p.push_back(
+      roomWall(paint.floor(texels(width, depth)), {kLeft, kFloor, kFront}, {s, 0, 0}, {0, 0, -s}));
+  p.push_back(roomWall(paint.ceiling(texels(width, depth)), {kLeft, kCeiling, kBack}, {s, 0, 0},
+                       {0, 0, s}));
   // Furniture: a tall bookcase to the left and a low shelf to the right, in front of the wall.
-  p.push_back(TexturedPlane::make(paint.bookshelf(texels(800, 1900)),
-                                  {-1900, kFloor - 1900, 3000}, {s, 0, 0}, {0, s, 0}));
-  p.push_back(TexturedPlane::make(paint.bookshelf(texels(900, 800)),
-                                  {1000, kFloor - 800, 2700}, {s, 0, 0}, {0, s, 0}));
+  p.push_back(TexturedPlane::make(paint.bookshelf(texels(800, 1900)), {-1900, kFloor - 1900, 3000},
+                                  {s, 0, 0}, {0, s, 0}));
+  p.push_back(TexturedPlane::make(paint.bookshelf(texels(900, 800)), {1000, kFloor - 800, 2700},
+                                  {s, 0, 0}, {0, s, 0}));
   return scene;
 }
 

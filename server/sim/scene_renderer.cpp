@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 namespace vergence::sim {
 
@@ -107,19 +106,22 @@ void SceneRenderer::drawPlane(cv::Mat& image, const TexturedPlane& plane,
     c = eye_pose.toLocal(c);
     clipped = clipped || c[2] < kNearMm;
   }
-  const std::vector<cv::Vec3d> front = clipped ? clipToFront(corners)
-                                               : std::vector<cv::Vec3d>(corners.begin(), corners.end());
+  const std::vector<cv::Vec3d> front =
+      clipped ? clipToFront(corners) : std::vector<cv::Vec3d>(corners.begin(), corners.end());
   if (front.size() < 3) return;
   const cv::Matx33d k = intrinsics(camera);
   std::vector<cv::Point2d> outline;
-  for (const cv::Vec3d& c : front) outline.emplace_back(k(0, 0) * c[0] / c[2] + k(0, 2), k(1, 1) * c[1] / c[2] + k(1, 2));
+  for (const cv::Vec3d& c : front)
+    outline.emplace_back(k(0, 0) * c[0] / c[2] + k(0, 2), k(1, 1) * c[1] / c[2] + k(1, 2));
   const cv::Rect roi = pixelBounds(outline) & cv::Rect(0, 0, image.cols, image.rows);
   if (roi.empty()) return;
 
   // Texture (level 0, pixel edges) -> image (pixel edges): K [R^T u, R^T v, R^T (o - c)].
   const cv::Matx33d rt = eye_pose.rotation.t();
-  const cv::Vec3d cu = rt * plane.u_step, cv_ = rt * plane.v_step, co = rt * (plane.origin - eye_pose.position);
-  const cv::Matx33d to_image = k * cv::Matx33d(cu[0], cv_[0], co[0], cu[1], cv_[1], co[1], cu[2], cv_[2], co[2]);
+  const cv::Vec3d cu = rt * plane.u_step, cv_ = rt * plane.v_step,
+                  co = rt * (plane.origin - eye_pose.position);
+  const cv::Matx33d to_image =
+      k * cv::Matx33d(cu[0], cv_[0], co[0], cu[1], cv_[1], co[1], cu[2], cv_[2], co[2]);
 
   const int level = mipLevel(plane, to_image, roi);
   const cv::Mat& texture = plane.pyramid[static_cast<std::size_t>(level)];

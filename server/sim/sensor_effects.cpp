@@ -1,9 +1,8 @@
 // Blur and banked Gaussian noise for the simulated sensor.
 #include "vergence/sim/sensor_effects.hpp"
 
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 namespace vergence::sim {
 

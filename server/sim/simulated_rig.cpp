@@ -3,9 +3,8 @@
 #include "vergence/sim/simulated_rig.hpp"
 
 #include <filesystem>
-#include <stdexcept>
-
 #include <opencv2/imgcodecs.hpp>
+#include <stdexcept>
 
 #include "vergence/geometry/joint_mapping.hpp"
 
@@ -29,18 +28,20 @@ FaceBillboard makeFace(const Config& config) {
                        config.sim.face_width_mm);
 }
 
-std::shared_ptr<const SceneRenderer> makeRenderer(const Config& config, const ErrorProfile& profile) {
+std::shared_ptr<const SceneRenderer> makeRenderer(const Config& config,
+                                                  const ErrorProfile& profile) {
   const CamerasConfig& c = config.cameras;
   const auto eye = [&](geometry::Eye e) {
     return geometry::CameraModel::fromFov(c.width, c.height, profile.trueHfovDeg(c.hfov_deg, e));
   };
-  return std::make_shared<const SceneRenderer>(Scene::room(config.sim.seed), makeFace(config),
-                                               config.rig.baseline_mm,
-                                               std::array{eye(geometry::Eye::Left), eye(geometry::Eye::Right)});
+  return std::make_shared<const SceneRenderer>(
+      Scene::room(config.sim.seed), makeFace(config), config.rig.baseline_mm,
+      std::array{eye(geometry::Eye::Left), eye(geometry::Eye::Right)});
 }
 
 // The Maestro's channels from the joints, with the deadband the profile says the horns have.
-std::vector<ServoPhysicsParams> channelPhysics(const ServosConfig& servos, const ErrorProfile& profile) {
+std::vector<ServoPhysicsParams> channelPhysics(const ServosConfig& servos,
+                                               const ErrorProfile& profile) {
   std::vector<ServoPhysicsParams> channels = SimulatedServoController::channelParams(servos);
   for (Joint joint : kAllJoints) {
     channels[static_cast<std::size_t>(servos.joint(joint).channel)].deadband_qus =
@@ -53,7 +54,9 @@ std::vector<ServoPhysicsParams> channelPhysics(const ServosConfig& servos, const
 
 std::string faceImagePath(const SimConfig& sim) {
   if (!sim.face_image.empty()) return sim.face_image;
-  return (std::filesystem::path(VERGENCE_SOURCE_WEB_DIR).parent_path() / "tests/data/astronaut-head.png").string();
+  return (std::filesystem::path(VERGENCE_SOURCE_WEB_DIR).parent_path() /
+          "tests/data/astronaut-head.png")
+      .string();
 }
 
 SimulatedRig::SimulatedRig(const Config& config)
@@ -83,7 +86,9 @@ SimulatedRig::SimulatedRig(const Config& config)
                                                      simulated_clock_.get());
 }
 
-SimulatedRig::~SimulatedRig() { cameras_.reset(); }  // stop rendering before anything it reads goes
+SimulatedRig::~SimulatedRig() {
+  cameras_.reset();
+}  // stop rendering before anything it reads goes
 
 geometry::HeadAngles SimulatedRig::physicalAngles(double time_s) const {
   std::array<double, 4> horns{};
@@ -116,7 +121,9 @@ rig::SimulationState SimulatedRig::simulationState() const {
   return state;
 }
 
-void SimulatedRig::placeTarget(const cv::Vec3d& position_mm) { target_->place(position_mm); }
+void SimulatedRig::placeTarget(const cv::Vec3d& position_mm) {
+  target_->place(position_mm);
+}
 
 void SimulatedRig::setTargetMotion(const SimTargetConfig& motion) {
   target_->setMotion(motion, clock_->now());

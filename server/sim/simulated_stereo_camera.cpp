@@ -2,9 +2,7 @@
 #include "vergence/sim/simulated_stereo_camera.hpp"
 
 #include <chrono>
-
 #include <opencv2/core/utility.hpp>
-
 
 namespace vergence::sim {
 
@@ -14,7 +12,8 @@ SimulatedStereoCamera::SimulatedStereoCamera(const SimulatedCameraSettings& sett
                                              rig::SimulatedClock* stepped_clock)
     : settings_(settings),
       renderer_(std::move(renderer)),
-      sensor_({renderer_->camera(geometry::Eye::Left).width(), renderer_->camera(geometry::Eye::Left).height()},
+      sensor_({renderer_->camera(geometry::Eye::Left).width(),
+               renderer_->camera(geometry::Eye::Left).height()},
               settings.blur_sigma, settings.noise_sigma, settings.seed),
       world_(std::move(world)),
       clock_(clock),
@@ -32,8 +31,12 @@ SimulatedStereoCamera::~SimulatedStereoCamera() {
   ready_.notify_all();
 }
 
-int SimulatedStereoCamera::width() const { return renderer_->camera(geometry::Eye::Left).width(); }
-int SimulatedStereoCamera::height() const { return renderer_->camera(geometry::Eye::Left).height(); }
+int SimulatedStereoCamera::width() const {
+  return renderer_->camera(geometry::Eye::Left).width();
+}
+int SimulatedStereoCamera::height() const {
+  return renderer_->camera(geometry::Eye::Left).height();
+}
 
 rig::StereoFrame SimulatedStereoCamera::renderAt(double time_s, std::uint64_t render_index) const {
   const WorldState world = world_(time_s);
@@ -41,7 +44,8 @@ rig::StereoFrame SimulatedStereoCamera::renderAt(double time_s, std::uint64_t re
   // The two eyes are independent: render them side by side on OpenCV's pool.
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& eyes) {
     for (int e = eyes.start; e < eyes.end; ++e) {
-      cv::Mat image = renderer_->render(world.physical, static_cast<geometry::Eye>(e), world.target_mm);
+      cv::Mat image =
+          renderer_->render(world.physical, static_cast<geometry::Eye>(e), world.target_mm);
       sensor_.apply(image, render_index, e);
       rig::Frame& out = e == 0 ? frame.left : frame.right;
       out.image = image;

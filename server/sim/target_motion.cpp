@@ -13,7 +13,9 @@ constexpr double kWalkStepMm = 250;   // longest step between waypoints
 constexpr double kWalkMarginMm = 30;  // waypoints keep off the walls: the spline may overshoot
 constexpr double kMinSegmentS = 0.5;
 
-double unit(std::mt19937& rng) { return static_cast<double>(rng()) / 4294967296.0; }
+double unit(std::mt19937& rng) {
+  return static_cast<double>(rng()) / 4294967296.0;
+}
 
 // Folds a coordinate back into [low, high] as a ball bounces off a wall.
 double reflect(double value, double low, double high) {
@@ -81,11 +83,16 @@ SimTargetConfig TargetMotion::config() const {
 
 std::string TargetMotion::motionName(SimMotion motion) {
   switch (motion) {
-    case SimMotion::Fixed: return "fixed";
-    case SimMotion::Line: return "line";
-    case SimMotion::Circle: return "circle";
-    case SimMotion::FigureEight: return "figure_eight";
-    case SimMotion::RandomWalk: return "random_walk";
+    case SimMotion::Fixed:
+      return "fixed";
+    case SimMotion::Line:
+      return "line";
+    case SimMotion::Circle:
+      return "circle";
+    case SimMotion::FigureEight:
+      return "figure_eight";
+    case SimMotion::RandomWalk:
+      return "random_walk";
   }
   return "?";
 }
@@ -95,7 +102,8 @@ cv::Vec3d TargetMotion::pathPosition(double elapsed_s) const {
   const double t = std::max(0.0, elapsed_s);
   const double half_width = config_.width_mm / 2.0;
   switch (config_.motion) {
-    case SimMotion::Fixed: return centre;
+    case SimMotion::Fixed:
+      return centre;
     case SimMotion::Line:
       if (half_width <= 0) return centre;
       return centre + cv::Vec3d(half_width * triangle(config_.speed_mm_s * t / half_width), 0, 0);
@@ -109,7 +117,8 @@ cv::Vec3d TargetMotion::pathPosition(double elapsed_s) const {
       return centre + cv::Vec3d(half_width * std::sin(angle),
                                 config_.height_mm / 2.0 * std::sin(2.0 * angle), 0);
     }
-    case SimMotion::RandomWalk: return walkPosition(t);
+    case SimMotion::RandomWalk:
+      return walkPosition(t);
   }
   return centre;
 }
@@ -128,15 +137,14 @@ double TargetMotion::figureEightOmega(const SimTargetConfig& config) {
 
 cv::Vec3d TargetMotion::walkPosition(double elapsed_s) const {
   if (config_.speed_mm_s <= 0) {
-    return clampToWalkBox({config_.position_mm[0], config_.position_mm[1], config_.position_mm[2]}, 0);
+    return clampToWalkBox({config_.position_mm[0], config_.position_mm[1], config_.position_mm[2]},
+                          0);
   }
   extendWalkTo(elapsed_s);
   const auto after = std::upper_bound(walk_.begin(), walk_.end(), elapsed_s,
                                       [](double t, const Waypoint& w) { return t < w.time_s; });
   const std::size_t k = static_cast<std::size_t>(after - walk_.begin()) - 1;  // segment k..k+1
-  const auto at = [&](std::size_t i) {
-    return walk_[std::min(i, walk_.size() - 1)].position;
-  };
+  const auto at = [&](std::size_t i) { return walk_[std::min(i, walk_.size() - 1)].position; };
   const cv::Vec3d before = k == 0 ? at(0) : at(k - 1);  // at rest at the start
   const double span = walk_[k + 1].time_s - walk_[k].time_s;
   const double u = std::clamp((elapsed_s - walk_[k].time_s) / span, 0.0, 1.0);

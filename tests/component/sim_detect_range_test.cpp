@@ -4,11 +4,10 @@
 // and 320x240 is measured and printed, and the room alone now and then fools it.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
+#include <random>
 
 #include "vergence/sim/error_profile.hpp"
 #include "vergence/sim/scene_renderer.hpp"
@@ -22,7 +21,8 @@ const geometry::HeadKinematics kHead(100);
 
 // The seed's detector: haarcascade_frontalface_alt, scale 1.1, 2 neighbours, 20x20, Canny.
 std::vector<cv::Rect> detectFaces(const cv::Mat& image) {
-  static cv::CascadeClassifier cascade(std::string(VERGENCE_CASCADE_DIR) + "/haarcascade_frontalface_alt.xml");
+  static cv::CascadeClassifier cascade(std::string(VERGENCE_CASCADE_DIR) +
+                                       "/haarcascade_frontalface_alt.xml");
   cv::Mat grey;
   cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
   std::vector<cv::Rect> faces;
@@ -32,7 +32,8 @@ std::vector<cv::Rect> detectFaces(const cv::Mat& image) {
 
 SceneRenderer renderer(int width, int height) {
   const geometry::CameraModel camera = geometry::CameraModel::fromFov(width, height, 75);
-  return SceneRenderer(Scene::room(1), FaceBillboard::astronautHead(kFace, 150), 100, {camera, camera});
+  return SceneRenderer(Scene::room(1), FaceBillboard::astronautHead(kFace, 150), 100,
+                       {camera, camera});
 }
 
 struct Sighting {
@@ -42,8 +43,8 @@ struct Sighting {
 };
 
 // The box that contains the target's projection, if the cascade found one.
-std::optional<Sighting> sight(const SceneRenderer& r, double z, geometry::Eye eye,
-                              double blur = 0, double noise = 0) {
+std::optional<Sighting> sight(const SceneRenderer& r, double z, geometry::Eye eye, double blur = 0,
+                              double noise = 0) {
   const cv::Vec3d target(0, 0, z);
   const geometry::HeadAngles angles = *kHead.lookAt(target);
   cv::Mat image = r.render(angles, eye, target);
@@ -53,7 +54,8 @@ std::optional<Sighting> sight(const SceneRenderer& r, double z, geometry::Eye ey
     if (!cv::Rect2d(box).contains(expected)) continue;
     const cv::Point2d centre(box.x + box.width / 2.0, box.y + box.height / 2.0);
     const double distance = cv::norm(kHead.eyePose(angles, eye).toLocal(target));
-    return Sighting{centre - expected, box.width * distance / r.camera(eye).fx(), double(box.width)};
+    return Sighting{centre - expected, box.width * distance / r.camera(eye).fx(),
+                    double(box.width)};
   }
   return std::nullopt;
 }
@@ -79,8 +81,10 @@ TEST(SimDetectRange, FoundAtEveryDistanceFrom150To1500mmAt640x480) {
   }
   const double mean_width = width_sum / n;
   EXPECT_NEAR(mean_width, 150, 7.5);  // the billboard is sized so the box is a face's width
-  std::printf("150-1500 mm at 640x480: %d sightings, mean box width %.1f mm, mean centre offset %.3f box widths\n",
-              n, mean_width, offset_sum / n);
+  std::printf(
+      "150-1500 mm at 640x480: %d sightings, mean box width %.1f mm, mean centre offset %.3f box "
+      "widths\n",
+      n, mean_width, offset_sum / n);
 }
 
 // The contiguous range around 600 mm in which the cascade finds the face (left eye, 5 % steps;
@@ -111,9 +115,10 @@ TEST(SimDetectRange, FullRangeAt640x480And320x240) {
     const SceneRenderer r = renderer(size.width, size.height);
     ideal.push_back(detectableRange(r, 0, 0));
     noisy.push_back(detectableRange(r, seed_like.blur_sigma, seed_like.noise_sigma, false));
-    std::printf("detectable range at %dx%d (5 %% steps from 600 mm): ideal %.0f-%.0f mm, "
-                "seed-like noise and blur up to %.0f mm\n",
-                size.width, size.height, ideal.back().first, ideal.back().second, noisy.back().second);
+    std::printf(
+        "detectable range at %dx%d (5 %% steps from 600 mm): ideal %.0f-%.0f mm, "
+        "seed-like noise and blur up to %.0f mm\n",
+        size.width, size.height, ideal.back().first, ideal.back().second, noisy.back().second);
   }
   EXPECT_LE(ideal[0].first, 150);
   EXPECT_GE(ideal[0].second, 1500);
@@ -133,17 +138,18 @@ TEST(SimDetectRange, TheRoomAloneSometimesFoolsTheCascade) {
   constexpr int kViews = 60;
   int fooled = 0, false_faces = 0;
   for (int i = 0; i < kViews; ++i) {
-    const geometry::HeadAngles angles{uniform(-45, 45), uniform(-30, 30), uniform(0, 5), uniform(0, 5)};
+    const geometry::HeadAngles angles{uniform(-45, 45), uniform(-30, 30), uniform(0, 5),
+                                      uniform(0, 5)};
     // The face stands behind the head, out of every view: whatever is found is the room.
     const cv::Mat image = r.render(angles, geometry::Eye::Left, {0, 0, -1000});
     const std::size_t n = detectFaces(image).size();
     false_faces += static_cast<int>(n);
     fooled += n > 0 ? 1 : 0;
   }
-  std::printf("room only: %d of %d random views have a false face (%d false faces)\n", fooled, kViews,
-              false_faces);
-  EXPECT_GE(fooled, 1);            // real rooms fool it now and then
-  EXPECT_LE(fooled, kViews / 2);   // but not so often that tracking means nothing
+  std::printf("room only: %d of %d random views have a false face (%d false faces)\n", fooled,
+              kViews, false_faces);
+  EXPECT_GE(fooled, 1);           // real rooms fool it now and then
+  EXPECT_LE(fooled, kViews / 2);  // but not so often that tracking means nothing
 }
 
 TEST(SimDetectRange, AnAnchorMeasuredOnThePhotoAgreesWithTheCalibratedOne) {
@@ -156,8 +162,8 @@ TEST(SimDetectRange, AnAnchorMeasuredOnThePhotoAgreesWithTheCalibratedOne) {
   EXPECT_LT(cv::norm(measured.centre - stored.centre), 1.5);
   EXPECT_NEAR(measured.box_width_px, stored.box_width_px, 0.05 * stored.box_width_px);
   const cv::Mat blank(100, 100, CV_8UC3, cv::Scalar::all(128));
-  EXPECT_THROW(FaceBillboard::measureAnchor(blank, std::string(VERGENCE_CASCADE_DIR) +
-                                                       "/haarcascade_frontalface_alt.xml"),
+  EXPECT_THROW(FaceBillboard::measureAnchor(
+                   blank, std::string(VERGENCE_CASCADE_DIR) + "/haarcascade_frontalface_alt.xml"),
                std::runtime_error);
 }
 

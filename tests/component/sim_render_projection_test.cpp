@@ -3,9 +3,8 @@
 // rendered alone and found by its centroid.
 #include <gtest/gtest.h>
 
-#include <random>
-
 #include <opencv2/imgproc.hpp>
+#include <random>
 
 #include "vergence/sim/scene_renderer.hpp"
 
@@ -49,7 +48,8 @@ TEST(SimRenderProjection, MarkerLandsOnThePredictedPixelWithinOnePixel) {
     const cv::Vec3d target =
         head.eyePose(angles, geometry::Eye::Left).toWorld(camera.pixelToRay(aim) * along);
     for (geometry::Eye eye : {geometry::Eye::Left, geometry::Eye::Right}) {
-      const std::optional<cv::Point2d> expected = camera.project(head.eyePose(angles, eye).toLocal(target));
+      const std::optional<cv::Point2d> expected =
+          camera.project(head.eyePose(angles, eye).toLocal(target));
       if (!expected || !cv::Rect2d(30, 30, 580, 420).contains(*expected)) continue;
       const std::optional<cv::Point2d> found = markerAt(renderer.render(angles, eye, target));
       ASSERT_TRUE(found.has_value());
@@ -73,7 +73,8 @@ TEST(SimRenderProjection, EachEyeUsesItsOwnIntrinsics) {
   const geometry::HeadAngles angles{0, 0, 0, 0};
   const cv::Vec3d target(150, 90, 600);
   const geometry::HeadKinematics head(100);
-  for (auto [eye, camera] : {std::pair{geometry::Eye::Left, left}, std::pair{geometry::Eye::Right, right}}) {
+  for (auto [eye, camera] :
+       {std::pair{geometry::Eye::Left, left}, std::pair{geometry::Eye::Right, right}}) {
     const cv::Point2d expected = *camera.project(head.eyePose(angles, eye).toLocal(target));
     const cv::Point2d found = *markerAt(renderer.render(angles, eye, target));
     EXPECT_LT(cv::norm(found - expected), 0.5);

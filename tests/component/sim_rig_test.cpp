@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <opencv2/imgproc.hpp>
 
 #include "vergence/geometry/joint_mapping.hpp"
@@ -28,16 +27,20 @@ Config stepped(const std::string& profile = "ideal", unsigned seed = 3) {
 
 rig::JointPositions neutralPlus(const Config& config, double pan_deg) {
   rig::JointPositions targets{};
-  for (Joint joint : kAllJoints) targets[static_cast<int>(joint)] = config.servos.joint(joint).neutral_qus;
+  for (Joint joint : kAllJoints)
+    targets[static_cast<int>(joint)] = config.servos.joint(joint).neutral_qus;
   targets[0] = geometry::angleToClampedPosition(config.servos.joint(Joint::Pan), pan_deg);
   return targets;
 }
 
-double maxDifference(const cv::Mat& a, const cv::Mat& b) { return cv::norm(a, b, cv::NORM_INF); }
+double maxDifference(const cv::Mat& a, const cv::Mat& b) {
+  return cv::norm(a, b, cv::NORM_INF);
+}
 
 TEST(SimRig, SteppedModeIsDeterministicUnderASeed) {
   const Config config = stepped("seed-like", 11);
-  auto a = makeSimulatedRig(config), b = makeSimulatedRig(config), c = makeSimulatedRig(stepped("seed-like", 12));
+  auto a = makeSimulatedRig(config), b = makeSimulatedRig(config),
+       c = makeSimulatedRig(stepped("seed-like", 12));
   for (auto* r : {a.get(), b.get(), c.get()}) r->servos().setTargets(neutralPlus(config, 8));
   for (int i = 0; i < 6; ++i) {
     const auto fa = a->cameras().next(1), fb = b->cameras().next(1), fc = c->cameras().next(1);
@@ -45,7 +48,8 @@ TEST(SimRig, SteppedModeIsDeterministicUnderASeed) {
     EXPECT_EQ(maxDifference(fa->left.image, fb->left.image), 0) << "frame " << i;
     EXPECT_EQ(maxDifference(fa->right.image, fb->right.image), 0) << "frame " << i;
     EXPECT_EQ(fa->left.timestamp_s, fb->left.timestamp_s);
-    EXPECT_GT(maxDifference(fa->left.image, fc->left.image), 0);  // another seed, another room and noise
+    EXPECT_GT(maxDifference(fa->left.image, fc->left.image),
+              0);  // another seed, another room and noise
   }
   EXPECT_EQ(a->simulationState().target_mm, b->simulationState().target_mm);
 }
@@ -114,8 +118,10 @@ TEST(SimRig, TheCamerasSeeThePhysicalAnglesNotTheCommandedOnes) {
   clean->placeTarget({0, 0, 700});
   const auto frame = clean->cameras().next(1);
   const cv::Vec3d target(0, 0, 700);
-  const cv::Mat physical = clean->renderer().render(clean->physicalAngles(frame->left.timestamp_s), geometry::Eye::Left, target);
-  const cv::Mat commanded = clean->renderer().render(geometry::HeadAngles{}, geometry::Eye::Left, target);
+  const cv::Mat physical = clean->renderer().render(clean->physicalAngles(frame->left.timestamp_s),
+                                                    geometry::Eye::Left, target);
+  const cv::Mat commanded =
+      clean->renderer().render(geometry::HeadAngles{}, geometry::Eye::Left, target);
   EXPECT_EQ(maxDifference(frame->left.image, physical), 0);
   EXPECT_GT(maxDifference(frame->left.image, commanded), 0);
 }
@@ -126,7 +132,8 @@ TEST(SimRig, NoiseAndBlurOnlyInSeedLike) {
     r->placeTarget({0, 0, 600});
     const auto frame = r->cameras().next(1);
     ASSERT_TRUE(frame);
-    const cv::Mat clean = r->renderer().render(r->physicalAngles(frame->left.timestamp_s), geometry::Eye::Left, {0, 0, 600});
+    const cv::Mat clean = r->renderer().render(r->physicalAngles(frame->left.timestamp_s),
+                                               geometry::Eye::Left, {0, 0, 600});
     const double mean_error = cv::norm(frame->left.image, clean, cv::NORM_L1) / clean.total() / 3;
     if (profile == "ideal") {
       EXPECT_EQ(mean_error, 0);
@@ -161,7 +168,8 @@ TEST(SimRig, LatencyDeliversFramesExposedEarlier) {
   const auto stale = r->cameras().next(1);
   r->cameras().next(1);
   const auto fresh = r->cameras().next(1);
-  const cv::Mat before = r->renderer().render(r->physicalAngles(0), geometry::Eye::Left, {0, 0, 600});
+  const cv::Mat before =
+      r->renderer().render(r->physicalAngles(0), geometry::Eye::Left, {0, 0, 600});
   EXPECT_EQ(maxDifference(stale->left.image, before), 0);
   EXPECT_GT(maxDifference(fresh->left.image, before), 0);
 }

@@ -46,7 +46,8 @@ TEST(SimSceneRenderer, PlaneThroughTheEyeDrawsOnlyItsFront) {
   // A floor 100 mm below the eye, from 1 m behind to 1 m ahead: only the lower half of the
   // frame may see it. Unclipped, the warp would paint the upper half with the part behind.
   const cv::Mat texture(20, 20, CV_8UC3, cv::Scalar::all(200));
-  const TexturedPlane floor = TexturedPlane::make(texture, {-1000, 100, -1000}, {100, 0, 0}, {0, 0, 100});
+  const TexturedPlane floor =
+      TexturedPlane::make(texture, {-1000, 100, -1000}, {100, 0, 0}, {0, 0, 100});
   cv::Mat image(60, 80, CV_8UC3, cv::Scalar::all(0));
   SceneRenderer::drawPlane(image, floor, kAtOrigin, kCamera);
   EXPECT_EQ(litPixels(image.rowRange(0, 30)), 0);

@@ -86,15 +86,16 @@ TEST(SimTargetMotion, RandomWalkIsBoundedSmoothMovingAndDeterministic) {
     last = p;
   }
   EXPECT_TRUE(differs);
-  EXPECT_LT(worst_jump, 5.0);  // under 500 mm/s at any instant: no jumps
-  EXPECT_GT(travelled / 120, 50);   // slow, but it moves
+  EXPECT_LT(worst_jump, 5.0);      // under 500 mm/s at any instant: no jumps
+  EXPECT_GT(travelled / 120, 50);  // slow, but it moves
   EXPECT_LT(travelled / 120, 200);
-  EXPECT_GT(x_high - x_low, 200);   // and it wanders over the box
+  EXPECT_GT(x_high - x_low, 200);  // and it wanders over the box
   EXPECT_GT(z_high - z_low, 300);
 }
 
 TEST(SimTargetMotion, QueriesInAnyOrderAgree) {
-  const TargetMotion forward(path(SimMotion::RandomWalk), 9), backward(path(SimMotion::RandomWalk), 9);
+  const TargetMotion forward(path(SimMotion::RandomWalk), 9),
+      backward(path(SimMotion::RandomWalk), 9);
   const cv::Vec3d late = backward.position(60);
   for (double t = 0; t <= 60; t += 0.5) forward.position(t);
   EXPECT_EQ(forward.position(60), late);

@@ -12,14 +12,14 @@
 namespace vergence::sim {
 
 struct ErrorProfile {
-  std::string name = "ideal";                 // ideal | seed-like
-  std::array<double, 2> hfov_error_deg{};     // per eye (left, right): true = configured + this
-  std::array<double, 4> neutral_offset_deg{}; // per joint: the physical angle at nominal neutral
-  std::array<double, 4> scale_error{};        // per joint: true qus/deg = nominal * (1 + this)
-  std::array<double, 4> deadband_qus{};       // per joint, total width
-  double noise_sigma = 0;                     // grey levels, Gaussian per pixel and channel
-  double blur_sigma = 0;                      // pixels, Gaussian
-  int latency_frames = 0;                     // frames between exposure and delivery
+  std::string name = "ideal";                  // ideal | seed-like
+  std::array<double, 2> hfov_error_deg{};      // per eye (left, right): true = configured + this
+  std::array<double, 4> neutral_offset_deg{};  // per joint: the physical angle at nominal neutral
+  std::array<double, 4> scale_error{};         // per joint: true qus/deg = nominal * (1 + this)
+  std::array<double, 4> deadband_qus{};        // per joint, total width
+  double noise_sigma = 0;                      // grey levels, Gaussian per pixel and channel
+  double blur_sigma = 0;                       // pixels, Gaussian
+  int latency_frames = 0;                      // frames between exposure and delivery
 
   // From sim.profile, sim.seed and the overrides; throws std::invalid_argument naming
   // sim.profile for an unknown name.

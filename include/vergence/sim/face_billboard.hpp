@@ -3,9 +3,8 @@
 // the target point and scaled so that box is face_width_mm wide.
 #pragma once
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "vergence/sim/textured_plane.hpp"
 

@@ -4,9 +4,8 @@
 #pragma once
 
 #include <array>
-#include <optional>
-
 #include <opencv2/core.hpp>
+#include <optional>
 
 #include "vergence/geometry/camera_model.hpp"
 #include "vergence/geometry/head_kinematics.hpp"

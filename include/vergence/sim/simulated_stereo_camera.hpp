@@ -74,7 +74,7 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
 
   mutable std::mutex mutex_;
   std::condition_variable ready_;
-  std::optional<rig::StereoFrame> latest_;   // real time: newest frame, not yet taken
+  std::optional<rig::StereoFrame> latest_;  // real time: newest frame, not yet taken
   rig::StereoCameraStatus status_;
   double last_delivery_s_ = -1;
 

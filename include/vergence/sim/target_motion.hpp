@@ -4,11 +4,10 @@
 #pragma once
 
 #include <mutex>
+#include <opencv2/core.hpp>
 #include <random>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "vergence/config/config.hpp"
 
@@ -45,7 +44,7 @@ class TargetMotion {
   SimTargetConfig config_;
   unsigned seed_;
   double start_time_s_;
-  double figure_eight_omega_;  // rad/s, from the path's length and speed
+  double figure_eight_omega_;           // rad/s, from the path's length and speed
   mutable std::vector<Waypoint> walk_;  // grown lazily; deterministic from the seed
   mutable std::mt19937 walk_rng_;
 };
