@@ -63,31 +63,27 @@ void realtime(double seconds) {
   std::this_thread::sleep_for(std::chrono::seconds(2));  // acquire first
   const auto first = loop.status();
   std::vector<double> latency;
-  std::uint64_t last_frame = first.frame;
-  std::uint64_t changes = 0, settling = 0;
+  std::uint64_t last_processed = first.frames_processed;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) {
     const auto s = loop.status();
-    if (s.frame != last_frame) {
-      ++changes;
-      settling += s.settling;
-      if (!s.settling) latency.push_back(s.latency_ms);
-    }
-    last_frame = s.frame;
-    std::this_thread::sleep_for(std::chrono::milliseconds(3));
+    // latency_ms belongs to the last processed (not skipped) frame.
+    if (s.frames_processed != last_processed) latency.push_back(s.latency_ms);
+    last_processed = s.frames_processed;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   const auto last = loop.status();
   loop.stop();
-  std::printf("  (%llu status changes seen, %llu of them settling)\n",
-              static_cast<unsigned long long>(changes), static_cast<unsigned long long>(settling));
   const double frames = static_cast<double>(last.frame - first.frame);
+  const double processed = static_cast<double>(last.frames_processed - first.frames_processed);
   const double delivered = static_cast<double>(last.cameras.left.frames - first.cameras.left.frames);
   const double dropped = static_cast<double>(last.cameras.left.dropped - first.cameras.left.dropped +
                                              last.cameras.right.dropped - first.cameras.right.dropped);
-  std::printf("real time (30 fps): %.1f cycles/s over %.0f s, loop_hz %.1f; capture-to-command "
+  std::printf("real time (30 fps): %.1f cycles/s (%.1f searched and controlled) over %.0f s, "
+              "loop_hz %.1f; capture-to-command "
               "latency median %.1f ms, p99 %.1f ms (%zu samples); frames dropped %.1f %% "
               "(%.0f of %.0f per eye); target %s\n",
-              frames / seconds, seconds, last.loop_hz, percentile(latency, 0.5),
+              frames / seconds, processed / seconds, seconds, last.loop_hz, percentile(latency, 0.5),
               percentile(latency, 0.99), latency.size(),
               delivered > 0 ? 100.0 * dropped / (2 * delivered) : 0.0, dropped / 2, delivered,
               last.target.c_str());

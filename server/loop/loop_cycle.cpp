@@ -122,7 +122,7 @@ void LoopCycle::recenter() {
 
 void LoopCycle::lookAt(const cv::Vec3d& point_mm) {
   ensureStarted();
-  if (auto a = control::aimAt(context_, point_mm, angles(), false)) commandAngles(*a);
+  if (auto a = control::aimAt(context_, point_mm, angles())) commandAngles(*a);
   last_command_ = "look";
 }
 
@@ -253,6 +253,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     publish(frame, exposure, false);
     return;
   }
+  ++processed_;
   const vision::StereoFaces faces = finder_.find(frame);
   detect_ms_ = faces.detect_ms;
   for (int eye = 0; eye < 2; ++eye) faces_[eye] = toFaceBox(faces.eyes[eye]);
@@ -305,6 +306,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double, bool processed) {
   s.latency_ms = latency_ms_;
   s.detect_ms = detect_ms_;
   s.frames_skipped_settling = skipped_;
+  s.frames_processed = processed_;
   s.fixations = fixations_;
   s.last_command = last_command_;
   s.cameras = rig_.cameras().status();

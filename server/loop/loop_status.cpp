@@ -59,6 +59,7 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"latency_ms", s.latency_ms},
       {"detect_ms", s.detect_ms},
       {"frames_skipped_settling", s.frames_skipped_settling},
+      {"frames_processed", s.frames_processed},
       {"frames_dropped", s.frames_dropped},
       {"fixations", s.fixations},
       {"last_command", s.last_command},

@@ -8,6 +8,9 @@
 namespace vergence::vision {
 
 namespace {
+// The face size searched around a prediction: at most this share of it either way.
+constexpr double kMaxSizeSpread = 0.35;
+
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
       .count();
@@ -26,11 +29,13 @@ std::optional<FacePrediction> FaceTracker::prediction() const {
 cv::Rect FaceTracker::windowFor(const FacePrediction& p, cv::Size frame) {
   // The whole face must fit: half its largest plausible size plus three sigmas of position,
   // and a margin for the detector's box jitter.
-  const double half_face = 0.5 * (p.size + 3 * p.size_sigma) * 1.2;
+  // A slow cycle (a loaded machine) lets the uncertainty grow large; beyond a face's size
+  // either way the window costs almost a full-frame search, and the fallback is there anyway.
+  const double half_face = 0.5 * (p.size + std::min(3 * p.size_sigma, kMaxSizeSpread * p.size)) * 1.2;
   // Clamped: a track coasting for long has a huge uncertainty, and a frame is all there is.
   const double limit = 2.0 * std::max(frame.width, frame.height);
-  const double hx = std::min(limit, half_face + 3 * p.centre_sigma.x + 6);
-  const double hy = std::min(limit, half_face + 3 * p.centre_sigma.y + 6);
+  const double hx = std::min(limit, half_face + std::min(3 * p.centre_sigma.x, 2 * p.size) + 6);
+  const double hy = std::min(limit, half_face + std::min(3 * p.centre_sigma.y, 2 * p.size) + 6);
   const cv::Point2d c(std::clamp(p.centre.x, -limit, limit), std::clamp(p.centre.y, -limit, limit));
   const cv::Rect window(static_cast<int>(std::floor(c.x - hx)), static_cast<int>(std::floor(c.y - hy)),
                         static_cast<int>(std::ceil(2 * hx)), static_cast<int>(std::ceil(2 * hy)));
@@ -39,7 +44,7 @@ cv::Rect FaceTracker::windowFor(const FacePrediction& p, cv::Size frame) {
 
 std::pair<int, int> FaceTracker::sizeRangeFor(const FacePrediction& p) {
   // Matching scales only: a scale step of the detector (10 %) either side at least.
-  const double spread = std::min(3 * p.size_sigma, 4 * p.size);
+  const double spread = std::min(3 * p.size_sigma, kMaxSizeSpread * p.size);
   const int low = static_cast<int>(std::floor(std::max(1.0, (p.size - spread) / 1.25)));
   const int high = static_cast<int>(std::ceil(std::min(1e5, (p.size + spread) * 1.25)));
   return {low, high};

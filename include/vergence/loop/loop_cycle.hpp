@@ -84,6 +84,7 @@ class LoopCycle {
   double detect_ms_ = 0;
   std::uint64_t frame_ = 0;
   std::uint64_t skipped_ = 0;
+  std::uint64_t processed_ = 0;
   std::uint64_t fixations_ = 0;
   std::array<JointStatus, 4> joints_{};
   std::string last_command_;

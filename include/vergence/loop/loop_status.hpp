@@ -48,6 +48,7 @@ struct LoopStatus {
   double latency_ms = 0;             // capture to command, last cycle
   double detect_ms = 0;              // both eyes, last cycle
   std::uint64_t frames_skipped_settling = 0;
+  std::uint64_t frames_processed = 0;  // searched and controlled (frame counts these and the skipped)
   std::uint64_t frames_dropped = 0;
   std::uint64_t fixations = 0;       // geometric commands issued
   std::string last_command;          // fixate | step | ray search | sweep | jog | look | recenter
