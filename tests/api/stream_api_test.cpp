@@ -127,7 +127,22 @@ TEST_F(StreamApi, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
   EXPECT_LE(after.encodes - before.encodes, distinct_frames.size() + reads.size());
 }
 
-TEST_F(StreamApi, EventsCarryOneStatusPerCycle) {
+// Frame numbers of the status events in an SSE text.
+std::vector<std::uint64_t> eventFrames(const std::string& text) {
+  std::vector<std::uint64_t> frames;
+  for (auto pos = text.find("event: status\ndata: "); pos != std::string::npos;
+       pos = text.find("event: status\ndata: ", pos + 1)) {
+    const auto start = pos + 20;
+    const auto end = text.find('\n', start);
+    if (end == std::string::npos) break;
+    const json status = json::parse(text.substr(start, end - start));
+    EXPECT_TRUE(status.contains("servos"));
+    frames.push_back(status["frame"].get<std::uint64_t>());
+  }
+  return frames;
+}
+
+TEST_F(StreamApi, EventsCarryTheStatusAsTheLoopRuns) {
   httplib::Client client("127.0.0.1", port());
   std::string text;
   std::string content_type;
@@ -139,21 +154,17 @@ TEST_F(StreamApi, EventsCarryOneStatusPerCycle) {
       },
       [&](const char* data, std::size_t length) {
         text.append(data, length);
-        std::size_t events = 0;
-        for (auto pos = text.find("event: status\n"); pos != std::string::npos; pos = text.find("event: status\n", pos + 1)) ++events;
-        return events < 4;
+        const auto frames = eventFrames(text);
+        // Until three new cycles have been reported (bounded by a number of events).
+        return frames.size() < 60 && (frames.size() < 4 || frames.back() < frames.front() + 3);
       });
   EXPECT_EQ(content_type, "text/event-stream");
   EXPECT_EQ(text.rfind("retry: ", 0), 0u);
-  std::vector<std::uint64_t> frames;
-  for (auto pos = text.find("data: "); pos != std::string::npos; pos = text.find("data: ", pos + 1)) {
-    const auto end = text.find('\n', pos);
-    const json status = json::parse(text.substr(pos + 6, end - pos - 6));
-    EXPECT_TRUE(status.contains("servos"));
-    frames.push_back(status["frame"].get<std::uint64_t>());
-  }
-  ASSERT_GE(frames.size(), 3u);
-  for (std::size_t i = 2; i < frames.size(); ++i) EXPECT_GT(frames[i], frames[i - 1]);
+  const auto frames = eventFrames(text);
+  ASSERT_GE(frames.size(), 4u);
+  // One event per cycle, plus a heartbeat repeating the last one while the loop is slow.
+  for (std::size_t i = 1; i < frames.size(); ++i) EXPECT_GE(frames[i], frames[i - 1]);
+  EXPECT_GE(frames.back(), frames.front() + 3);
 }
 
 TEST_F(StreamApi, OpenCvReadsEveryStream) {

@@ -21,7 +21,7 @@ probe_size() {  # probe_size URL -> WIDTHxHEIGHT
 # Three decoders at once, 20 frames each, with no decode error reported.
 pids=()
 for i in 1 2 3; do
-  timeout 60 ffmpeg -nostdin -v error -f mpjpeg -i "$(URL /stream/left.mjpg)" -frames:v 20 -f framemd5 "$WORK/ffmpeg-$i.md5" \
+  timeout 60 ffmpeg -nostdin -y -v error -f mpjpeg -i "$(URL /stream/left.mjpg)" -frames:v 20 -f framemd5 "$WORK/ffmpeg-$i.md5" \
     2>"$WORK/ffmpeg-$i.err" &
   pids+=($!)
 done
