@@ -1,6 +1,7 @@
 // cpp-httplib set-up: routes, pool, limits, JSON errors, request counting.
 #include "vergence/api/http_server.hpp"
 
+#include <chrono>
 #include <stdexcept>
 
 #include <httplib.h>
@@ -80,13 +81,22 @@ int HttpServer::start() {
   if (port_ < 0) {
     throw std::runtime_error("http: cannot listen on " + http_.bind + ":" + std::to_string(http_.port));
   }
-  thread_ = std::jthread([this] { server_->listen_after_bind(); });
+  thread_ = std::jthread([this] {
+    server_->listen_after_bind();
+    listen_returned_ = true;
+  });
   return port_;
 }
 
 void HttpServer::stop() {
   if (!thread_.joinable()) return;
-  server_->stop();
+  // cpp-httplib's stop() acts only once its listen loop runs; a stop that comes sooner (a
+  // SIGTERM during start-up) would be lost and the join would wait for ever, so repeat it
+  // until the listen thread has returned.
+  while (!listen_returned_) {
+    server_->stop();
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
   thread_.join();
 }
 

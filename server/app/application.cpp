@@ -3,6 +3,7 @@
 
 #include "vergence/api/static_files.hpp"
 #include "vergence/app/rig_factory.hpp"
+#include "vergence/rig/on_exit.hpp"
 
 namespace vergence::app {
 
@@ -44,20 +45,7 @@ void Application::stop() {
 }
 
 void Application::applyOnExit() {
-  rig::ServoController& servos = rig_->servos();
-  switch (config_.servos.on_exit) {
-    case OnExit::Off:
-      servos.relax();
-      break;
-    case OnExit::Neutral: {
-      rig::JointPositions neutral{};
-      for (Joint joint : kAllJoints) neutral[static_cast<int>(joint)] = config_.servos.joint(joint).neutral_qus;
-      servos.setTargets(neutral);
-      break;
-    }
-    case OnExit::Hold:
-      break;
-  }
+  rig::applyOnExit(rig_->servos(), config_.servos, rig_->clock());
 }
 
 std::string Application::url() const {

@@ -2,6 +2,7 @@
 // stream clients, JSON errors for everything httplib answers itself (404, 413, ...).
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <thread>
 
@@ -37,6 +38,7 @@ class HttpServer {
   HttpConfig http_;
   std::unique_ptr<httplib::Server> server_;
   Router router_;
+  std::atomic<bool> listen_returned_{false};
   std::jthread thread_;
   int port_ = -1;
 };
