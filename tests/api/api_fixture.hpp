@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <httplib.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -22,6 +23,15 @@ Config apiTestConfig();
 // Starts an Application and waits (bounded) for its first published frame.
 std::unique_ptr<app::Application> startApp(const Config& config);
 std::unique_ptr<app::Application> startApp(const Config& config, std::unique_ptr<rig::Rig> rig);
+
+// One server for a whole test suite (ctest runs each test in a process of its own anyway).
+class SharedServerTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()); }
+  static void TearDownTestSuite() { app_.reset(); }
+  static int port() { return app_->port(); }
+  static inline std::unique_ptr<app::Application> app_;
+};
 
 struct JsonReply {
   int status = 0;

@@ -10,23 +10,15 @@ namespace {
 
 using nlohmann::json;
 
-class ControlApi : public ::testing::Test {
+class ControlApi : public SharedServerTest {
  protected:
-  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()).release(); }
-  static void TearDownTestSuite() {
-    delete app_;
-    app_ = nullptr;
-  }
-  static int port() { return app_->port(); }
   static void setMode(const std::string& mode) {
     ASSERT_EQ(request(port(), "PUT", "/api/mode", json{{"mode", mode}}).status, 200);
   }
   static double angle(const json& status, const std::string& joint) {
     return status["servos"][joint]["angle_deg"].get<double>();
   }
-  static app::Application* app_;
 };
-app::Application* ControlApi::app_ = nullptr;
 
 TEST_F(ControlApi, StatusHasTheContractFields) {
   const JsonReply reply = request(port(), "GET", "/api/status");

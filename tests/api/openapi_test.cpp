@@ -33,16 +33,7 @@ std::optional<std::string> exampleBody(const std::string& method, const std::str
   return std::nullopt;
 }
 
-class OpenApi : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()).release(); }
-  static void TearDownTestSuite() {
-    delete app_;
-    app_ = nullptr;
-  }
-  static app::Application* app_;
-};
-app::Application* OpenApi::app_ = nullptr;
+class OpenApi : public SharedServerTest {};
 
 TEST_F(OpenApi, IsOpenApi31) {
   const JsonReply reply = request(app_->port(), "GET", "/api/openapi.json");

@@ -15,17 +15,7 @@ namespace {
 
 using nlohmann::json;
 
-class ServiceApi : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()).release(); }
-  static void TearDownTestSuite() {
-    delete app_;
-    app_ = nullptr;
-  }
-  static int port() { return app_->port(); }
-  static app::Application* app_;
-};
-app::Application* ServiceApi::app_ = nullptr;
+class ServiceApi : public SharedServerTest {};
 
 std::string detailOf(const JsonReply& reply) { return reply.body.value("detail", std::string()); }
 

@@ -18,18 +18,10 @@ namespace {
 
 using nlohmann::json;
 
-class StreamApi : public ::testing::Test {
+class StreamApi : public SharedServerTest {
  protected:
-  static void SetUpTestSuite() { app_ = startApp(apiTestConfig()).release(); }
-  static void TearDownTestSuite() {
-    delete app_;
-    app_ = nullptr;
-  }
-  static int port() { return app_->port(); }
   static std::string url(const std::string& path) { return "http://127.0.0.1:" + std::to_string(port()) + path; }
-  static app::Application* app_;
 };
-app::Application* StreamApi::app_ = nullptr;
 
 void expectFrames(const MjpegRead& read, std::size_t parts, cv::Size size) {
   ASSERT_EQ(read.status, 200) << read.head;
