@@ -33,8 +33,21 @@ rig::SimulationControl* simulationOr404(Services& services, httplib::Response& r
   return sim;
 }
 
-// position_mm as {x, y, z} or [x, y, z], rewritten to the config file's array form.
+// The point as {"x", "y", "z"} at the top (the short form), or position_mm as {x, y, z} or
+// [x, y, z]; rewritten to the config file's array form.
 bool normalisePosition(json& target, httplib::Response& res) {
+  if (target.contains("x") || target.contains("y") || target.contains("z")) {
+    if (target.contains("position_mm")) {
+      sendError(res, 400, "bad value", "give the point as x, y, z or as position_mm, not both");
+      return false;
+    }
+    json point = json::object();
+    for (const char* axis : {"x", "y", "z"}) {
+      if (target.contains(axis)) point[axis] = target[axis];
+      target.erase(axis);
+    }
+    target["position_mm"] = point;
+  }
   if (!target.contains("position_mm")) return true;
   json& p = target["position_mm"];
   if (p.is_object()) {
@@ -87,7 +100,8 @@ void registerSimRoutes(Router& router, Services& services) {
 
   json put_op = doc::operation("Place the simulated target (held still) or set its motion", "sim");
   doc::withBody(put_op,
-                doc::objectSchema({{"position_mm", doc::objectSchema({{"x", doc::numberSchema()}, {"y", doc::numberSchema()}, {"z", doc::numberSchema()}})},
+                doc::objectSchema({{"x", doc::numberSchema()}, {"y", doc::numberSchema()}, {"z", doc::numberSchema()},
+                                   {"position_mm", doc::objectSchema({{"x", doc::numberSchema()}, {"y", doc::numberSchema()}, {"z", doc::numberSchema()}})},
                                    {"motion", {{"type", "string"}, {"enum", {"fixed", "line", "circle", "figure_eight", "random_walk"}}}},
                                    {"speed_mm_s", doc::numberSchema()},
                                    {"width_mm", doc::numberSchema()},

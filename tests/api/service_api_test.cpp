@@ -121,6 +121,12 @@ TEST_F(ServiceApi, SimShowsTheTruthAndPlacesTheTarget) {
   reply = request(port(), "PUT", "/api/sim/target", json{{"motion", "circle"}, {"width_mm", 200}});
   ASSERT_EQ(reply.status, 200) << reply.raw;
   EXPECT_EQ(reply.body["motion"], "circle");
+  // The short form the issue gives: the point itself, in mm in the head frame.
+  reply = request(port(), "PUT", "/api/sim/target", json{{"x", -30}, {"y", 10}, {"z", 750}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["motion"], "fixed");
+  EXPECT_NEAR(reply.body["target_mm"]["x"].get<double>(), -30, 1e-6);
+  EXPECT_NEAR(reply.body["target_mm"]["z"].get<double>(), 750, 1e-6);
   ASSERT_EQ(request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", 600}}}}).status, 200);
 }
 
@@ -132,6 +138,12 @@ TEST_F(ServiceApi, SimRefusesBadTargets) {
   EXPECT_EQ(reply.status, 400);
   EXPECT_NE(detailOf(reply).find("motion"), std::string::npos) << detailOf(reply);
   EXPECT_EQ(request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}}}}).status, 400);
+  reply = request(port(), "PUT", "/api/sim/target", json{{"x", 0}, {"z", 600}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("position_mm.y"), std::string::npos) << detailOf(reply);
+  reply = request(port(), "PUT", "/api/sim/target", json{{"x", 0}, {"y", 0}, {"z", "near"}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_EQ(request(port(), "PUT", "/api/sim/target", json{{"x", 0}, {"y", 0}, {"z", 600}, {"position_mm", {0, 0, 600}}}).status, 400);
 }
 
 TEST_F(ServiceApi, StreamClientsAboveTheCapGet503) {
