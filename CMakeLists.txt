@@ -16,6 +16,11 @@ option(VERGENCE_BUILD_TESTS "Build the tests" ON)
 option(VERGENCE_BUILD_BENCH "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# A compiler cache when the machine has one (developers' machines; CI builds without).
+find_program(VERGENCE_CCACHE ccache)
+if(VERGENCE_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${VERGENCE_CCACHE})
+endif()
 if(VERGENCE_WERROR)
   add_compile_options(-Werror)
 endif()
@@ -41,12 +46,10 @@ file(GLOB_RECURSE VERGENCE_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/server/*/*.cpp)
 list(FILTER VERGENCE_CORE_SOURCES EXCLUDE REGEX "/server/tools/")
 add_library(vergence_core STATIC ${VERGENCE_CORE_SOURCES})
-target_include_directories(vergence_core PUBLIC ${CMAKE_SOURCE_DIR}/include)
-target_compile_definitions(vergence_core PUBLIC
-  VERGENCE_VERSION="${PROJECT_VERSION}"
-  VERGENCE_CASCADE_DIR="${VERGENCE_CASCADE_DIR}"
-  VERGENCE_SOURCE_WEB_DIR="${CMAKE_SOURCE_DIR}/web"
-  VERGENCE_INSTALLED_WEB_DIR="${VERGENCE_WEB_DIR}")
+# The paths above, as a generated header rather than compile definitions: only the files that
+# include it depend on where the checkout is.
+configure_file(cmake/build_paths.hpp.in ${CMAKE_BINARY_DIR}/generated/vergence/build_paths.hpp @ONLY)
+target_include_directories(vergence_core PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vergence_core PUBLIC
   ${OpenCV_LIBS} nlohmann_json::nlohmann_json PkgConfig::HTTPLIB PkgConfig::TURBOJPEG
   Threads::Threads util)

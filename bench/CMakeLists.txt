@@ -4,6 +4,4 @@ foreach(source ${bench_sources})
   get_filename_component(name ${source} NAME_WE)
   add_executable(bench_${name} ${source})
   target_link_libraries(bench_${name} PRIVATE vergence_core)
-  target_compile_definitions(bench_${name} PRIVATE
-    VERGENCE_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/tests/data" VERGENCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endforeach()

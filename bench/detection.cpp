@@ -1,5 +1,6 @@
 // Tracking-window face detection against the seed's full-frame call, on the same 640x480
 // frames of the simulated head (face at 600 mm, moving a little): mean time each and ratio.
+#include "vergence/build_paths.hpp"
 #include <chrono>
 #include <cstdio>
 #include <vector>

@@ -1,6 +1,7 @@
 // The control loop on the simulated head tracking a figure-eight: cycles per second and time
 // per cycle in stepped simulation; cycles per second, capture-to-command latency (median,
 // p99) and the share of frames dropped in real-time simulation (30 fps, two 640x480 eyes).
+#include "vergence/build_paths.hpp"
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

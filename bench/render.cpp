@@ -1,6 +1,7 @@
 // What the simulated camera costs per frame at 640x480: one eye's render with and without the
 // room and the face, the seed-like sensor effects, and a stereo pair, against a plain copy of
 // a frame in the same run (the ratios are what to compare between machines).
+#include "vergence/build_paths.hpp"
 #include <chrono>
 #include <cstdio>
 #include <functional>

@@ -1,4 +1,5 @@
 // vergence-server: arguments, configuration, wiring, signals; nothing else.
+#include "vergence/build_paths.hpp"
 #include <csignal>
 #include <cstdlib>
 #include <iostream>

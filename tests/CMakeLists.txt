@@ -3,18 +3,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-set(VERGENCE_TEST_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
-
 foreach(tier unit component api)
   file(GLOB tier_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
   if(tier_sources)
     add_executable(${tier}_tests ${tier_sources})
     target_link_libraries(${tier}_tests PRIVATE vergence_core GTest::gtest_main GTest::gmock)
     target_include_directories(${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(${tier}_tests PRIVATE
-      VERGENCE_TEST_DATA_DIR="${VERGENCE_TEST_DATA_DIR}"
-      VERGENCE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      VERGENCE_BINARY_DIR="${CMAKE_BINARY_DIR}")
     gtest_discover_tests(${tier}_tests
       PROPERTIES LABELS ${tier}
       DISCOVERY_TIMEOUT 60)

@@ -1,5 +1,6 @@
 // /api/openapi.json: the OpenAPI 3.1 description, made from the routes as registered, so a
 // route cannot exist without being documented (a test checks the converse: each one answers).
+#include "vergence/build_paths.hpp"
 #include <cctype>
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,5 @@
 // Static dashboard files (index.html, app.js, style.css), read per request so edits show at once.
+#include "vergence/build_paths.hpp"
 #include <filesystem>
 #include <fstream>
 #include <sstream>

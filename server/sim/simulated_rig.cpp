@@ -1,5 +1,6 @@
 // Wiring of the simulated rig: clock, servos with the profile's deadband, renderer with the
 // profile's FoV, cameras that see the physical angles, and the ground truth for /api/sim.
+#include "vergence/build_paths.hpp"
 #include "vergence/sim/simulated_rig.hpp"
 
 #include <filesystem>

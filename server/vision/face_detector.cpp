@@ -1,4 +1,5 @@
 // Viola-Jones face detection through OpenCV's CascadeClassifier.
+#include "vergence/build_paths.hpp"
 #include "vergence/vision/face_detector.hpp"
 
 #include <algorithm>

@@ -1,6 +1,7 @@
 // Real capture through OpenCV on a video file: frames flow on the reader thread and the file
 // loops; a source that is not there is reported by name and retried, and is picked up once
 // it appears; the stereo pair reports its skew and which eye is down.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -1,6 +1,7 @@
 // False faces in the background of one or both eyes (faint, small faces pasted into the
 // frames, as the detector's false positives in a room are): the loop locks onto the real face
 // and never onto a false one.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>

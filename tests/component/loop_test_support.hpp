@@ -1,6 +1,7 @@
 // A control loop on the simulated rig in stepped mode, for the loop's component tests.
 #pragma once
 
+#include "vergence/build_paths.hpp"
 #include <memory>
 
 #include "vergence/config/config.hpp"

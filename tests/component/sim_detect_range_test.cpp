@@ -2,6 +2,7 @@
 // ahead at every distance from 150 to 1500 mm at 640x480 with the eyes fixated on it, its box
 // is centred on the placed point and about 150 mm wide, the full detectable range at 640x480
 // and 320x240 is measured and printed, and the room alone now and then fools it.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>

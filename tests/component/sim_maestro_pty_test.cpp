@@ -1,5 +1,6 @@
 // vergence-sim-maestro as a child process on a pty, driven by the real termios driver through
 // the symlink it makes: targets set, positions read back (the pulse), the link removed on exit.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>

@@ -2,6 +2,7 @@
 // advances the simulated clock by 1/fps per frame; placeTarget shows in simulationState with
 // its true depth; the cameras see the physical (not the commanded) angles; noise and blur only
 // in seed-like; latency delays frames; real-time mode delivers.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,5 @@
 // The configuration file: defaults, the contract's keys, and refusals that name the key.
+#include "vergence/build_paths.hpp"
 #include <fstream>
 #include <string>
 

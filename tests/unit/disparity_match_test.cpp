@@ -1,4 +1,5 @@
 // Sub-pixel patch correlation between the eyes: known sub-pixel shifts are recovered.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>

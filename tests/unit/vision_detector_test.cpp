@@ -1,4 +1,5 @@
 // Face detector on a still photo: full frame, tracking window, size range, cascade lookup.
+#include "vergence/build_paths.hpp"
 #include <gtest/gtest.h>
 
 #include <cstdlib>
