@@ -26,7 +26,7 @@ struct EventSession {
 std::string statusEvent(const Services& services) {
   nlohmann::json status = loop::toJson(services.loop.status());
   if (!status.contains("modes")) status["modes"] = loop::ControlLoop::modes();
-  return "event: status\ndata: " + status.dump() + "\n\n";
+  return "event: status\ndata: " + jsonText(status) + "\n\n";
 }
 
 bool writeNextEvent(EventSession& session, const Services& services, httplib::DataSink& sink) {

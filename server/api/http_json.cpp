@@ -5,10 +5,14 @@
 
 namespace vergence::api {
 
+std::string jsonText(const nlohmann::json& value, int indent) {
+  return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 void sendJson(httplib::Response& res, const nlohmann::json& body, int status) {
   res.status = status;
   res.set_header("Cache-Control", "no-store");
-  res.set_content(body.dump(), "application/json");
+  res.set_content(jsonText(body), "application/json");
 }
 
 void sendError(httplib::Response& res, int status, const std::string& error, const std::string& detail) {
@@ -39,7 +43,7 @@ std::optional<double> requireNumber(const nlohmann::json& body, const std::strin
     return std::nullopt;
   }
   if (!it->is_number() || !std::isfinite(it->get<double>())) {
-    sendError(res, 400, "bad value", key + ": " + it->dump() + " is not a finite number");
+    sendError(res, 400, "bad value", key + ": " + jsonText(*it) + " is not a finite number");
     return std::nullopt;
   }
   return it->get<double>();

@@ -48,10 +48,16 @@ void HttpServer::configure(Services& services) {
   // a handler's own error body is left alone.
   server_->set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty() || res.content_length_ > 0) return httplib::Server::HandlerResponse::Unhandled;
-    const std::string detail = res.status == 404   ? "no route for " + req.method + " " + req.path
-                               : res.status == 413 ? "the body is over " + std::to_string(kMaxBodyBytes) + " bytes"
-                                                   : errorName(res.status);
-    sendError(res, res.status, errorName(res.status), detail);
+    // httplib calls this outside its own exception guard: nothing may escape from here.
+    try {
+      const std::string detail = res.status == 404   ? "no route for " + req.method + " " + req.path
+                                 : res.status == 413 ? "the body is over " + std::to_string(kMaxBodyBytes) + " bytes"
+                                                     : errorName(res.status);
+      sendError(res, res.status, errorName(res.status), detail);
+    } catch (...) {
+      res.set_content(R"({"error": "internal error", "detail": "the error answer could not be made"})",
+                      "application/json");
+    }
     return httplib::Server::HandlerResponse::Handled;
   }));
   server_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {

@@ -86,6 +86,20 @@ TEST_F(ServiceApi, UnknownRouteIs404Json) {
   EXPECT_EQ(request(port(), "GET", "/missing.js").status, 404);
 }
 
+// The first landing ended the whole server on this request: the 404's detail quoted a path that
+// is not UTF-8 and the JSON serialiser threw in an HTTP worker.
+TEST_F(ServiceApi, PathThatIsNotUtf8Is404JsonAndTheServerGoesOn) {
+  for (const char* path : {"/%c0%ae", "/api/%ff%fe", "/stream/%80.mjpg", "/%ed%a0%80x"}) {
+    const JsonReply reply = request(port(), "GET", path);
+    EXPECT_EQ(reply.status, 404) << path;
+    ASSERT_TRUE(reply.body.is_object()) << path << ": " << reply.raw;
+    EXPECT_EQ(reply.body["error"], "not found") << path;
+    // The detail is valid UTF-8 (it parsed), with the bad bytes replaced.
+    EXPECT_NE(detailOf(reply).find("\xEF\xBF\xBD"), std::string::npos) << detailOf(reply);
+  }
+  EXPECT_EQ(request(port(), "GET", "/api/status").status, 200);
+}
+
 TEST_F(ServiceApi, WrongMethodIs405WithAllow) {
   JsonReply reply = request(port(), "DELETE", "/api/status");
   EXPECT_EQ(reply.status, 405);

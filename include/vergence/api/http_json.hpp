@@ -14,6 +14,11 @@ namespace vergence::api {
 
 inline constexpr std::size_t kMaxBodyBytes = 64 * 1024;
 
+// JSON text that is always valid UTF-8: strings from outside (paths, query values, device
+// names, OS error texts) may hold any bytes, and a plain dump() throws on them. Invalid
+// sequences become U+FFFD.
+std::string jsonText(const nlohmann::json& value, int indent = -1);
+
 void sendJson(httplib::Response& res, const nlohmann::json& body, int status = 200);
 void sendError(httplib::Response& res, int status, const std::string& error, const std::string& detail);
 
