@@ -204,6 +204,11 @@ Config configFromJson(const json& document) {
   if (const json* v = r.object("control")) readControl(JsonReader(*v, "control"), config.control);
   if (const json* v = r.object("detector")) readDetector(JsonReader(*v, "detector"), config.detector);
   if (const json* v = r.object("sim")) readSim(JsonReader(*v, "sim"), config.sim);
+  if (const json* v = r.object("state")) {
+    JsonReader sr(*v, "state");
+    sr.string("dir", config.state.dir);
+    sr.finish();
+  }
   r.finish();
   validateConfig(config);
   return config;
@@ -297,6 +302,7 @@ json configToJson(const Config& c) {
                     {"canny_pruning", c.detector.canny_pruning},
                     {"tracking", c.detector.tracking}}},
       {"sim", sim},
+      {"state", {{"dir", c.state.dir}}},
   };
 }
 

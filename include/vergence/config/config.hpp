@@ -121,6 +121,12 @@ struct SimConfig {
   SimTargetConfig target;
 };
 
+// What must outlive the process (calibration, recordings, a generated token) lives under one
+// folder, which the container mounts as a volume; the image root stays read-only.
+struct StateConfig {
+  std::string dir = "state";  // relative paths are from the working directory
+};
+
 struct Config {
   HttpConfig http;
   CamerasConfig cameras;
@@ -129,6 +135,7 @@ struct Config {
   ControlConfig control;
   DetectorConfig detector;
   SimConfig sim;
+  StateConfig state;
 
   bool simulatedServos() const { return servos.device == "sim"; }
   bool simulatedCameras() const { return cameras.left == "sim" || cameras.right == "sim"; }
