@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (args->check_only) {
-    std::cout << vergence::configToJson(config).dump(2) << "\n";
+    // --bind comes from the command line and may hold any bytes: replaced, never thrown on.
+    std::cout << vergence::configToJson(config).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
 

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vergence/api/handler_guard.hpp"
 #include "vergence/api/http_json.hpp"
 #include "vergence/api/openapi_doc.hpp"
 #include "vergence/api/routes.hpp"
@@ -62,12 +63,15 @@ void registerEventRoutes(Router& router, Services& services) {
     }
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
-    res.set_header("Access-Control-Allow-Origin", "*");
     const Services& shared = services;
-    res.set_content_provider("text/event-stream", [session, &shared](std::size_t, httplib::DataSink& sink) {
-      return writeNextEvent(*session, shared, sink);
-    });
-  });
+    res.set_content_provider(
+        "text/event-stream",
+        guardProvider("event stream",
+                      [session, &shared](std::size_t, httplib::DataSink& sink) {
+                        return writeNextEvent(*session, shared, sink);
+                      },
+                      services.requests));
+  }, RouteOptions().tokenInQuery());
 }
 
 }  // namespace vergence::api

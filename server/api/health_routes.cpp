@@ -61,6 +61,19 @@ Check loopCheck(const loop::LoopStatus& status, double camera_fps, bool have_fra
   return check;
 }
 
+// The HTTP server's own troubles. They do not change the state: a failed request or a refused
+// connection says nothing about the head, and the server goes on; they are counted here.
+json httpJson(const RequestCounters& requests) {
+  const std::string last = requests.lastFailure();
+  return {{"state", levelName(Level::Ok)},
+          {"reasons", json::array()},
+          {"handler_failures", requests.handlerFailures()},
+          {"last_failure", last.empty() ? json(nullptr) : json(last)},
+          {"refused_busy", requests.refusedBusyCount()},
+          {"rate_limited", requests.rateLimitedCount()},
+          {"access_refused", requests.accessRefusedCount()}};
+}
+
 json healthJson(Services& services, Level& overall) {
   const loop::LoopStatus status = services.loop.status();
   const Check cameras = cameraCheck(status.cameras);
@@ -70,7 +83,8 @@ json healthJson(Services& services, Level& overall) {
   std::vector<std::string> reasons;
   for (const Check* c : {&cameras, &servos, &loop}) reasons.insert(reasons.end(), c->reasons.begin(), c->reasons.end());
   return {{"state", levelName(overall)}, {"reasons", reasons},
-          {"checks", {{"cameras", cameras.toJson()}, {"servos", servos.toJson()}, {"loop", loop.toJson()}}}};
+          {"checks", {{"cameras", cameras.toJson()}, {"servos", servos.toJson()}, {"loop", loop.toJson()},
+                      {"http", httpJson(services.requests)}}}};
 }
 
 void metric(std::ostringstream& out, const std::string& name, const std::string& type,
@@ -102,6 +116,21 @@ std::string metricsText(Services& services) {
   metric(out, "vergence_event_clients", "gauge", "Server-Sent Events clients connected.", services.events.active());
   metric(out, "vergence_hub_frames_total", "counter", "Frames published to the hub.", double(hub.published));
   metric(out, "vergence_jpeg_encodes_total", "counter", "JPEG encodings (one per frame and option set asked for).", double(hub.encodes));
+  metric(out, "vergence_http_handler_failures_total", "counter",
+         "HTTP handlers, streams or workers that threw (answered 500, logged; the server went on).",
+         double(services.requests.handlerFailures()));
+  metric(out, "vergence_http_refused_busy_total", "counter",
+         "Connections answered 503 because every worker was busy and the queue was full.",
+         double(services.requests.refusedBusyCount()));
+  metric(out, "vergence_http_rate_limited_total", "counter", "Changes refused with 429 (rate limit).",
+         double(services.requests.rateLimitedCount()));
+  metric(out, "vergence_http_access_refused_total", "counter",
+         "Requests refused by the access rules (Host, Origin, token, content type).",
+         double(services.requests.accessRefusedCount()));
+  metric(out, "vergence_http_workers_busy", "gauge", "HTTP workers serving a connection now.",
+         double(services.requests.poolBusy()));
+  metric(out, "vergence_http_queued_connections", "gauge", "Connections waiting for an HTTP worker.",
+         double(services.requests.poolQueued()));
   out << "# HELP vergence_http_requests_total HTTP requests answered, by status code.\n"
       << "# TYPE vergence_http_requests_total counter\n";
   for (const auto& [code, count] : services.requests.snapshot()) {
@@ -115,11 +144,12 @@ std::string metricsText(Services& services) {
 void registerHealthRoutes(Router& router, Services& services) {
   json health_op = doc::operation("Camera, servo and loop state: ok, degraded or down, with reasons", "health");
   health_op["responses"]["503"] = {{"description", "down"}, {"content", {{"application/json", json::object()}}}};
+  // Open even with http.protect_viewing: health checks carry no token.
   router.add(Method::Get, "/api/health", health_op, [&](const httplib::Request&, httplib::Response& res) {
     Level overall = Level::Ok;
     const json body = healthJson(services, overall);
     sendJson(res, body, overall == Level::Down ? 503 : 200);
-  });
+  }, RouteOptions().open());
   router.add(Method::Get, "/metrics", doc::operation("Prometheus metrics", "health", "text/plain"),
              [&](const httplib::Request&, httplib::Response& res) {
                res.set_content(metricsText(services), "text/plain; version=0.0.4");

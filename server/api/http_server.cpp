@@ -1,14 +1,20 @@
-// cpp-httplib set-up: routes, pool, limits, JSON errors, request counting.
+// cpp-httplib set-up: routes, pool, limits, JSON errors, request counting, exception barriers.
 #include "vergence/api/http_server.hpp"
 
+#include <poll.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <stdexcept>
 
 #include <httplib.h>
 
+#include "vergence/api/handler_guard.hpp"
 #include "vergence/api/http_json.hpp"
-#include "vergence/api/http_thread_pool.hpp"
 #include "vergence/api/routes.hpp"
+#include "vergence/api/socket_stream.hpp"
 
 namespace vergence::api {
 namespace {
@@ -24,52 +30,135 @@ std::string errorName(int status) {
   }
 }
 
+// httplib's server with the connection loop run here rather than in the library: a connection
+// the pool refused is answered 503 at once, whatever escapes the request processing (hooks and
+// content providers run outside httplib's guard) is caught before it can end the worker, and an
+// idle keep-alive connection notices a stopping server within a poll slice.
+class GuardedServer final : public httplib::Server {
+ public:
+  GuardedServer(RequestCounters& counters, std::size_t max_queued) : counters_(counters), max_queued_(max_queued) {}
+
+ private:
+  static constexpr int kPollSliceMs = 50;
+
+  // True when a request starts within the keep-alive timeout (and the server still runs).
+  bool waitForRequest(int fd, const SocketStream& stream) const {
+    if (stream.hasBuffered()) return true;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(keep_alive_timeout_sec_);
+    while (svr_sock_ != INVALID_SOCKET) {
+      pollfd p{fd, POLLIN, 0};
+      const int n = ::poll(&p, 1, kPollSliceMs);
+      if (n > 0) return true;
+      if (n < 0 && errno != EINTR) return false;
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+    }
+    return false;
+  }
+
+  bool process_and_close_socket(socket_t sock) override {
+    if (HttpThreadPool::refusing()) {
+      answerBusyAndClose(sock, max_queued_);
+      return true;
+    }
+    bool ok = false;
+    try {
+      SocketStream stream(sock, static_cast<int>(read_timeout_sec_ * 1000 + read_timeout_usec_ / 1000),
+                          static_cast<int>(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000));
+      for (std::size_t left = keep_alive_max_count_; left > 0 && waitForRequest(sock, stream); --left) {
+        bool connection_closed = false;
+        ok = process_request(stream, left == 1, connection_closed, nullptr);
+        if (!ok || connection_closed) break;
+      }
+    } catch (...) {
+      reportFailure(&counters_, "http connection", currentExceptionText());
+      ok = false;
+    }
+    ::shutdown(sock, SHUT_RDWR);
+    ::close(sock);
+    return ok;
+  }
+
+  RequestCounters& counters_;
+  std::size_t max_queued_;
+};
+
 }  // namespace
 
 HttpServer::HttpServer(Services& services, const HttpConfig& http)
-    : http_(http), server_(std::make_unique<httplib::Server>()), router_(*server_) {
+    : http_(http),
+      server_(std::make_unique<GuardedServer>(services.requests, static_cast<std::size_t>(http.max_queued_connections))),
+      router_(*server_, &services.requests) {
   configure(services);
 }
 
 HttpServer::~HttpServer() { stop(); }
 
+int HttpServer::threadCount() const { return http_.max_stream_clients + kMaxEventClients + kRequestWorkers; }
+
+HttpPoolStats HttpServer::poolStats() const {
+  std::lock_guard lock(pool_mutex_);
+  return pool_ != nullptr ? pool_->stats() : HttpPoolStats{};
+}
+
 void HttpServer::configure(Services& services) {
-  const int threads = http_.max_stream_clients + kMaxEventClients + kRequestWorkers;
-  server_->new_task_queue = [threads] { return new HttpThreadPool(static_cast<std::size_t>(threads)); };
+  const auto threads = static_cast<std::size_t>(threadCount());
+  const auto max_queued = static_cast<std::size_t>(http_.max_queued_connections);
+  RequestCounters* counters = &services.requests;
+  server_->new_task_queue = [this, threads, max_queued, counters] {
+    // httplib owns the pool and deletes it when its listen loop ends; the server only looks.
+    auto* pool = new HttpThreadPool(threads, max_queued, counters, [this] {
+      std::lock_guard lock(pool_mutex_);
+      pool_ = nullptr;
+    });
+    std::lock_guard lock(pool_mutex_);
+    pool_ = pool;
+    return pool;
+  };
   server_->set_payload_max_length(kMaxBodyBytes);
-  server_->set_read_timeout(5, 0);
-  server_->set_write_timeout(5, 0);
-  server_->set_keep_alive_timeout(5);
+  server_->set_read_timeout(http_.idle_timeout_s, 0);
+  server_->set_write_timeout(http_.idle_timeout_s, 0);
+  server_->set_keep_alive_timeout(http_.idle_timeout_s);
+  server_->set_keep_alive_max_count(100);  // requests per connection before it is closed
   server_->set_tcp_nodelay(true);
-  server_->set_logger([&services](const httplib::Request&, const httplib::Response& res) {
-    services.requests.count(res.status);
+  // Counted just before the answer is written (the logger would count after it was sent, so a
+  // client could see its answer before /metrics does). httplib calls this outside its guard.
+  server_->set_post_routing_handler([counters](const httplib::Request&, httplib::Response& res) {
+    counters->count(res.status);
   });
   // Answers httplib makes itself (no route, body too large, ...) get the JSON error shape;
   // a handler's own error body is left alone.
-  server_->set_error_handler(httplib::Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
-    if (!res.body.empty() || res.content_length_ > 0) return httplib::Server::HandlerResponse::Unhandled;
-    // httplib calls this outside its own exception guard: nothing may escape from here.
-    try {
-      const std::string detail = res.status == 404   ? "no route for " + req.method + " " + req.path
-                                 : res.status == 413 ? "the body is over " + std::to_string(kMaxBodyBytes) + " bytes"
-                                                     : errorName(res.status);
-      sendError(res, res.status, errorName(res.status), detail);
-    } catch (...) {
-      res.set_content(R"({"error": "internal error", "detail": "the error answer could not be made"})",
-                      "application/json");
-    }
-    return httplib::Server::HandlerResponse::Handled;
-  }));
-  server_->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
-    std::string detail = "unknown exception";
-    try {
-      std::rethrow_exception(ep);
-    } catch (const std::exception& e) {
-      detail = e.what();
-    } catch (...) {
-    }
-    sendError(res, 500, "internal error", detail);
-  });
+  server_->set_error_handler(
+      httplib::Server::HandlerWithResponse([counters](const httplib::Request& req, httplib::Response& res) {
+        if (!res.body.empty() || res.content_length_ > 0) return httplib::Server::HandlerResponse::Unhandled;
+        // httplib calls this outside its own exception guard: nothing may escape from here.
+        try {
+          const std::string detail = res.status == 404   ? "no route for " + req.method + " " + req.path
+                                     : res.status == 413 ? "the body is over " + std::to_string(kMaxBodyBytes) + " bytes"
+                                                         : errorName(res.status);
+          sendError(res, res.status, errorName(res.status), detail);
+        } catch (...) {
+          reportFailure(counters, "http error answer", currentExceptionText());
+          res.set_content(R"({"error": "internal error", "detail": "the error answer could not be made"})",
+                          "application/json");
+        }
+        return httplib::Server::HandlerResponse::Handled;
+      }));
+  // What throws inside httplib's guard but outside a route handler (reading the body, ...).
+  server_->set_exception_handler(
+      [counters](const httplib::Request& req, httplib::Response& res, std::exception_ptr ep) {
+        std::string what = "unknown exception";
+        try {
+          std::rethrow_exception(ep);
+        } catch (...) {
+          what = currentExceptionText();
+        }
+        reportFailure(counters, req.method + " " + req.path, what);
+        try {
+          sendError(res, 500, "internal error", what);
+        } catch (...) {
+          res.status = 500;
+        }
+      });
   registerControlRoutes(router_, services);
   registerConfigRoutes(router_, services);
   registerHealthRoutes(router_, services);

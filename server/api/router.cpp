@@ -1,9 +1,12 @@
-// Route registration with 405 answers for the methods a path does not allow.
+// Route registration: guarded handlers, 405 answers for the methods a path does not allow, and
+// the lookup the access rules use before a request is routed.
 #include "vergence/api/router.hpp"
 
 #include <algorithm>
 #include <map>
+#include <stdexcept>
 
+#include "vergence/api/handler_guard.hpp"
 #include "vergence/api/http_json.hpp"
 
 namespace vergence::api {
@@ -35,6 +38,15 @@ const char* methodName(Method method) {
   return "GET";
 }
 
+const char* accessName(Access access) {
+  switch (access) {
+    case Access::Open: return "open";
+    case Access::View: return "view";
+    case Access::Change: return "change";
+  }
+  return "change";
+}
+
 std::string Router::patternFromPath(const std::string& path) {
   std::string pattern;
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -52,11 +64,31 @@ std::string Router::patternFromPath(const std::string& path) {
   return pattern;
 }
 
+Access Router::defaultAccess(const std::string& method) {
+  return method == "GET" || method == "HEAD" ? Access::View : Access::Change;
+}
+
 void Router::add(Method method, const std::string& path, nlohmann::json operation,
-                 httplib::Server::Handler handler, std::string pattern) {
-  if (pattern.empty()) pattern = patternFromPath(path);
-  registerOn(server_, method, pattern, std::move(handler));
-  routes_.push_back({method, path, pattern, std::move(operation)});
+                 httplib::Server::Handler handler, RouteOptions options) {
+  if (method != Method::Get && (options.access != Access::View || options.token_in_query)) {
+    // A change cannot be registered as open, nor take its token from a URL (URLs end up in logs).
+    throw std::logic_error(std::string(methodName(method)) + " " + path + ": only GET routes may choose their access");
+  }
+  const Access access = method == Method::Get ? options.access : Access::Change;
+  std::string pattern = options.pattern.empty() ? patternFromPath(path) : options.pattern;
+  const std::string context = std::string(methodName(method)) + " " + path;
+  registerOn(server_, method, pattern, guardHandler(context, std::move(handler), counters_));
+  std::regex regex(pattern);
+  routes_.push_back({method, path, std::move(pattern), std::move(operation), access, options.token_in_query,
+                     std::move(regex)});
+}
+
+const Route* Router::match(const std::string& method, const std::string& path) const {
+  const std::string wanted = method == "HEAD" ? "GET" : method;
+  for (const Route& route : routes_) {
+    if (wanted == methodName(route.method) && std::regex_match(path, route.regex)) return &route;
+  }
+  return nullptr;
 }
 
 void Router::finish() {
@@ -76,11 +108,13 @@ void Router::finish() {
     }
     for (Method method : kMethods) {
       if (std::find(methods.begin(), methods.end(), method) != methods.end()) continue;
-      registerOn(server_, method, pattern, [allow, method](const httplib::Request& req, httplib::Response& res) {
-        res.set_header("Allow", allow);
-        sendError(res, 405, "method not allowed",
-                  std::string(methodName(method)) + " " + req.path + " is not allowed; use " + allow);
-      });
+      const std::string context = std::string(methodName(method)) + " " + pattern + " (405)";
+      registerOn(server_, method, pattern,
+                 guardHandler(context, [allow, method](const httplib::Request& req, httplib::Response& res) {
+                   res.set_header("Allow", allow);
+                   sendError(res, 405, "method not allowed",
+                             std::string(methodName(method)) + " " + req.path + " is not allowed; use " + allow);
+                 }, counters_));
     }
   }
 }

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "vergence/api/handler_guard.hpp"
 #include "vergence/api/http_json.hpp"
 #include "vergence/api/mjpeg.hpp"
 #include "vergence/api/openapi_doc.hpp"
@@ -92,11 +93,12 @@ void serveStream(const httplib::Request& req, httplib::Response& res, Services& 
   session->request = *request;
   res.set_header("Cache-Control", "no-cache, no-store, must-revalidate");
   res.set_header("Pragma", "no-cache");
-  res.set_header("Access-Control-Allow-Origin", "*");
   const hub::FrameHub& hub = services.hub;
-  res.set_content_provider(mjpeg::contentType(), [session, &hub](std::size_t, httplib::DataSink& sink) {
-    return writeNextPart(*session, hub, sink);
-  });
+  res.set_content_provider(
+      mjpeg::contentType(),
+      guardProvider(std::string("MJPEG stream ") + hub::viewName(view),
+                    [session, &hub](std::size_t, httplib::DataSink& sink) { return writeNextPart(*session, hub, sink); },
+                    services.requests));
 }
 
 void serveSnapshot(const httplib::Request& req, httplib::Response& res, Services& services, hub::View view) {
@@ -111,7 +113,6 @@ void serveSnapshot(const httplib::Request& req, httplib::Response& res, Services
   }
   res.set_header("Cache-Control", "no-cache, no-store, must-revalidate");
   res.set_header("X-Timestamp", std::to_string(frame->timestampS()));
-  res.set_header("Access-Control-Allow-Origin", "*");
   res.set_content(reinterpret_cast<const char*>(jpeg->data()), jpeg->size(), "image/jpeg");
 }
 
@@ -163,9 +164,10 @@ void registerStreamRoutes(Router& router, Services& services) {
   doc::withParameter(stream_op, "fps", "query", {{"type", "number"}, {"exclusiveMinimum", 0}}, "frame rate cap");
   doc::withError(stream_op, 404, "no such view");
   stream_op["responses"]["503"]["description"] = "source down, or too many stream clients";
+  const RouteOptions with_query_token = RouteOptions().tokenInQuery();
   router.add(Method::Get, "/stream/{view}.mjpg", stream_op, [&](const httplib::Request& req, httplib::Response& res) {
     if (const auto view = viewOr404(req.matches[1], res)) serveStream(req, res, services, *view);
-  });
+  }, with_query_token);
 
   json snap_op = doc::operation("The newest frame as one JPEG", "streams", "image/jpeg");
   doc::withParameter(snap_op, "view", "path", viewSchema(), "left, right or stereo");
@@ -173,14 +175,15 @@ void registerStreamRoutes(Router& router, Services& services) {
   doc::withError(snap_op, 404, "no such view");
   router.add(Method::Get, "/snapshot/{view}.jpg", snap_op, [&](const httplib::Request& req, httplib::Response& res) {
     if (const auto view = viewOr404(req.matches[1], res)) serveSnapshot(req, res, services, *view);
-  });
+  }, with_query_token);
 
   json root_op = doc::operation("The dashboard; with action=stream|snapshot, mjpg-streamer's URLs", "dashboard", "text/html");
   doc::withParameter(root_op, "action", "query", {{"type", "string"}, {"enum", {"stream", "snapshot"}}}, "mjpg-streamer action");
   doc::withParameter(root_op, "eye", "query", viewSchema(), "view for the action (default left)");
   withStreamParameters(root_op);
   router.add(Method::Get, "/", root_op,
-             [&](const httplib::Request& req, httplib::Response& res) { serveRoot(req, res, services); });
+             [&](const httplib::Request& req, httplib::Response& res) { serveRoot(req, res, services); },
+             with_query_token);
 }
 
 }  // namespace vergence::api

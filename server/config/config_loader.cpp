@@ -32,6 +32,8 @@ void readHttp(JsonReader r, HttpConfig& http) {
   r.integer("port", http.port, 0, 65535);
   r.integer("max_stream_clients", http.max_stream_clients, 1, 1024);
   r.string("web_root", http.web_root, true);
+  r.integer("max_queued_connections", http.max_queued_connections, 0, 100000);
+  r.integer("idle_timeout_s", http.idle_timeout_s, 1, 3600);
   r.finish();
 }
 
@@ -173,9 +175,9 @@ void readSim(JsonReader r, SimConfig& s) {
     JsonReader tr(*t, r.pathOf("target"));
     if (int i = tr.choice("motion", kMotions); i >= 0) s.target.motion = static_cast<SimMotion>(i);
     if (const json* p = tr.array("position_mm")) {
-      if (p->size() != 3) tr.fail("position_mm", "needs [x, y, z], got " + p->dump());
+      if (p->size() != 3) tr.fail("position_mm", "needs [x, y, z], got " + config_detail::show(*p));
       for (int i = 0; i < 3; ++i) {
-        if (!(*p)[i].is_number() || !std::isfinite((*p)[i].get<double>())) tr.fail("position_mm", (*p)[i].dump() + " is not a number");
+        if (!(*p)[i].is_number() || !std::isfinite((*p)[i].get<double>())) tr.fail("position_mm", config_detail::show((*p)[i]) + " is not a number");
         s.target.position_mm[i] = (*p)[i].get<double>();
       }
       if (s.target.position_mm[2] <= 0) tr.fail("position_mm", "z must be in front of the head (> 0)");
@@ -277,7 +279,9 @@ json configToJson(const Config& c) {
   if (c.sim.blur_sigma) sim["blur_sigma"] = *c.sim.blur_sigma;
   return {
       {"http", {{"bind", c.http.bind}, {"port", c.http.port},
-                {"max_stream_clients", c.http.max_stream_clients}, {"web_root", c.http.web_root}}},
+                {"max_stream_clients", c.http.max_stream_clients}, {"web_root", c.http.web_root},
+                {"max_queued_connections", c.http.max_queued_connections},
+                {"idle_timeout_s", c.http.idle_timeout_s}}},
       {"cameras", cameras},
       {"servos", {{"device", c.servos.device},
                   {"model", kModels[static_cast<int>(c.servos.model)]},

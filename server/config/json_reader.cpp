@@ -5,8 +5,12 @@
 
 namespace vergence::config_detail {
 
+// Values quoted in refusals may come from outside (a PATCH body): never throw on their bytes.
+std::string show(const nlohmann::json& value) {
+  return value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 namespace {
-std::string show(const nlohmann::json& value) { return value.dump(); }
 
 std::string formatNumber(double value) {
   std::ostringstream out;

@@ -13,6 +13,9 @@
 
 namespace vergence::config_detail {
 
+// A value as JSON text for a refusal; invalid UTF-8 replaced, never thrown on.
+std::string show(const nlohmann::json& value);
+
 class JsonReader {
  public:
   JsonReader(const nlohmann::json& object, std::string path);

@@ -63,9 +63,20 @@ TEST_F(ServiceApi, HealthIsOkOrDegradedWithReasons) {
   EXPECT_EQ(reply.body["checks"]["cameras"]["state"], "ok");
 }
 
+// The count of 200s in a metrics text (0 when there is none yet).
+double okCount(const std::string& metrics) {
+  const std::string key = "vergence_http_requests_total{code=\"200\"} ";
+  const auto at = metrics.find(key);
+  return at == std::string::npos ? 0 : std::stod(metrics.substr(at + key.size()));
+}
+
 TEST_F(ServiceApi, MetricsArePrometheusText) {
-  ASSERT_EQ(request(port(), "GET", "/api/status").status, 200);  // so a 200 has been counted
+  const double before = okCount(request(port(), "GET", "/metrics").raw);
+  ASSERT_EQ(request(port(), "GET", "/api/status").status, 200);
   const JsonReply reply = request(port(), "GET", "/metrics");
+  // Both answers before this one are counted by now: a request is counted before its answer is
+  // written, not after it was sent (that was a race with the client's next request).
+  EXPECT_EQ(okCount(reply.raw), before + 2) << reply.raw;
   ASSERT_EQ(reply.status, 200);
   EXPECT_EQ(reply.headers.find("Content-Type")->second.rfind("text/plain", 0), 0u);
   for (const char* name : {"vergence_loop_hz", "vergence_detect_ms", "vergence_frames_dropped_total",

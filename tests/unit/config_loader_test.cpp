@@ -72,6 +72,9 @@ TEST(Config, RefusalsNameTheKey) {
             "servos.on_exit: \"explode\" is not one of off, neutral, hold");
   EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"pan":{"channel":7}}}})")),
             "servos.joints.pan.channel: 7 is not a channel of a Maestro with 6");
+  EXPECT_EQ(refusal(json::parse(R"({"http":{"max_queued_connections":-1}})")),
+            "http.max_queued_connections: -1 is outside 0..100000");
+  EXPECT_EQ(refusal(json::parse(R"({"http":{"idle_timeout_s":0}})")), "http.idle_timeout_s: 0 is outside 1..3600");
 }
 
 TEST(Config, MixingSourcesIsCheckedBothWays) {

@@ -1,11 +1,14 @@
 // The HTTP server: cpp-httplib with every route area registered, a pool sized for the capped
-// stream clients, JSON errors for everything httplib answers itself (404, 413, ...).
+// stream clients with a bounded queue, JSON errors for everything httplib answers itself (404,
+// 413, ...), and no exception left to reach std::terminate on any of its threads.
 #pragma once
 
 #include <atomic>
 #include <memory>
+#include <mutex>
 #include <thread>
 
+#include "vergence/api/http_thread_pool.hpp"
 #include "vergence/api/router.hpp"
 #include "vergence/api/services.hpp"
 #include "vergence/config/config.hpp"
@@ -31,6 +34,10 @@ class HttpServer {
   void stop();
   int port() const { return port_; }
   const Router& router() const { return router_; }
+  // The worker pool's state (all zero before start).
+  HttpPoolStats poolStats() const;
+  // Workers in the pool: the stream cap, the event cap and the short-request workers.
+  int threadCount() const;
 
  private:
   void configure(Services& services);
@@ -38,6 +45,8 @@ class HttpServer {
   HttpConfig http_;
   std::unique_ptr<httplib::Server> server_;
   Router router_;
+  mutable std::mutex pool_mutex_;
+  HttpThreadPool* pool_ = nullptr;  // made and deleted by httplib's listen loop
   std::atomic<bool> listen_returned_{false};
   std::jthread thread_;
   int port_ = -1;

@@ -20,6 +20,8 @@ struct HttpConfig {
   int port = 8080;
   int max_stream_clients = 64;  // beyond this a stream request answers 503
   std::string web_root;         // empty: the installed or source web/ folder
+  int max_queued_connections = 64;  // waiting for a busy worker pool; beyond: 503 at once
+  int idle_timeout_s = 5;       // a connection silent this long (keep-alive, slow read) is closed
 };
 
 // Pinhole calibration of one camera; replaces the FoV model when present.
