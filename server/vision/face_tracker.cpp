@@ -10,6 +10,8 @@ namespace vergence::vision {
 namespace {
 // The face size searched around a prediction: at most this share of it either way.
 constexpr double kMaxSizeSpread = 0.35;
+// The detector's default scale factor: one step of its image pyramid.
+constexpr double kScaleStep = 1.1;
 
 double elapsedMs(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - since)
@@ -43,10 +45,12 @@ cv::Rect FaceTracker::windowFor(const FacePrediction& p, cv::Size frame) {
 }
 
 std::pair<int, int> FaceTracker::sizeRangeFor(const FacePrediction& p) {
-  // Matching scales only: a scale step of the detector (10 %) either side at least.
+  // Matching scales only: three sigmas and one scale step of the detector (10 %) beyond them.
+  // The smallest size sets the cost (the detector scans its finest scale at the most
+  // positions), so a generous factor here multiplies the whole search, not only the edge.
   const double spread = std::min(3 * p.size_sigma, kMaxSizeSpread * p.size);
-  const int low = static_cast<int>(std::floor(std::max(1.0, (p.size - spread) / 1.25)));
-  const int high = static_cast<int>(std::ceil(std::min(1e5, (p.size + spread) * 1.25)));
+  const int low = static_cast<int>(std::floor(std::max(1.0, (p.size - spread) / kScaleStep)));
+  const int high = static_cast<int>(std::ceil(std::min(1e5, (p.size + spread) * kScaleStep)));
   return {low, high};
 }
 
