@@ -105,6 +105,9 @@ class ControlLoop::Impl {
       return false;
     }
     cycle_.process(*frame);
+    if (feed_.hasSubscribers()) {
+      feed_.publish({cycle_.status(), std::min(frame->left.timestamp_s, frame->right.timestamp_s)});
+    }
     return true;
   }
 
@@ -119,6 +122,7 @@ class ControlLoop::Impl {
   std::string mode_;
   RuntimeParameters parameters_;
   std::mutex step_mutex_;  // one cycle at a time, whoever runs it
+  StatusFeed feed_;
   std::jthread thread_;
 };
 
@@ -149,6 +153,10 @@ LoopStatus ControlLoop::status() const {
   LoopStatus status = impl_->cycle_.status();
   status.mode = impl_->mode();  // a mode change shows at once, before the loop applies it
   return status;
+}
+
+std::shared_ptr<StatusSubscription> ControlLoop::subscribe(std::size_t capacity) {
+  return impl_->feed_.subscribe(capacity);
 }
 
 std::vector<DepthSample> ControlLoop::depthHistory() const { return impl_->cycle_.depthHistory(); }

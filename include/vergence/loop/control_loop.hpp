@@ -15,6 +15,7 @@
 #include "vergence/geometry/head_kinematics.hpp"
 #include "vergence/loop/frame_sink.hpp"
 #include "vergence/loop/loop_status.hpp"
+#include "vergence/loop/status_feed.hpp"
 #include "vergence/rig/rig.hpp"
 
 namespace vergence::loop {
@@ -52,6 +53,9 @@ class ControlLoop {
   bool step(double timeout_s = 1.0);
 
   LoopStatus status() const;
+  // Every later cycle's status in order, from whichever thread runs the cycles: how a reader
+  // (an experiment) follows the live loop without stepping it. `capacity` bounds the backlog.
+  std::shared_ptr<StatusSubscription> subscribe(std::size_t capacity = 256);
   std::vector<DepthSample> depthHistory() const;
   static std::vector<std::string> modes();
 
