@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "vergence/loop/control_loop.hpp"
-#include "vergence/loop/experiment.hpp"
 #include "vergence/sim/simulated_rig.hpp"
 
 using namespace vergence;

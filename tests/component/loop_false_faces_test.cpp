@@ -8,11 +8,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include "loop_test_support.hpp"
-#include "vergence/loop/experiment.hpp"
+#include "vergence/experiment/fixation.hpp"
 #include "vergence/vision/face_detector.hpp"
 
 namespace vergence::loop {
 namespace {
+
+using experiment::FixationResult;
+using experiment::fixateOn;
 
 struct FalseFace {
   int eye;          // 0 left, 1 right

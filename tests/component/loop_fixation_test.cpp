@@ -5,10 +5,15 @@
 #include <cstdio>
 
 #include "loop_test_support.hpp"
-#include "vergence/loop/experiment.hpp"
+#include "vergence/experiment/fixation.hpp"
+#include "vergence/experiment/protocol.hpp"
 
 namespace vergence::loop {
 namespace {
+
+using experiment::FixationResult;
+using experiment::fixateOn;
+using experiment::seedDistancesMm;
 
 using testing::SimLoop;
 using testing::steppedConfig;

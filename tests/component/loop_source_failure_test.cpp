@@ -3,10 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "loop_test_support.hpp"
-#include "vergence/loop/experiment.hpp"
+#include "vergence/experiment/fixation.hpp"
 
 namespace vergence::loop {
 namespace {
+
+using experiment::FixationResult;
+using experiment::fixateOn;
 
 // The simulated pair behind a switch: while "unplugged" its frames are lost (time goes on).
 class UnpluggableCameras final : public rig::StereoCamera {

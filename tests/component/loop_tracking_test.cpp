@@ -6,10 +6,13 @@
 #include <cstdio>
 
 #include "loop_test_support.hpp"
-#include "vergence/loop/experiment.hpp"
+#include "vergence/experiment/fixation.hpp"
 
 namespace vergence::loop {
 namespace {
+
+using experiment::FixationResult;
+using experiment::fixateOn;
 
 using testing::SimLoop;
 using testing::steppedConfig;
