@@ -1,12 +1,13 @@
 # Thin wrapper over CMake: `make run` starts the server on the simulated rig,
-# `make test` installs what is missing, builds and runs every test.
+# `make test` installs what is missing, builds and runs every test, `make experiment` runs the
+# seed's depth experiment and the moving targets in full (build/experiments/).
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
 CMAKE_FLAGS ?=
 
-.PHONY: deps build run test test-sanitize bench clean
+.PHONY: deps build run test test-sanitize bench experiment clean
 
 deps:
 	bash scripts/install-deps.sh
@@ -32,6 +33,16 @@ test-sanitize:
 
 bench: build
 	bash scripts/run-benchmarks.sh $(BUILD)
+
+# The seed's depth protocol in full (18 distances x 5 samples; geometric and gradual; 100 and
+# 250 mm; the ideal and the seed-like simulated head) and issue 11's moving targets for every
+# automatic mode; tables on stdout, CSV, JSON and SVG under $(BUILD)/experiments/.
+EXPERIMENT_CONFIG ?= config/seed-100mm.json
+experiment: build
+	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --mode geometric,gradual \
+	  --baseline 100,250 --profile ideal,seed-like --samples 5 --out $(BUILD)/experiments/depth
+	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --protocol moving \
+	  --profile ideal,seed-like --out $(BUILD)/experiments/moving
 
 clean:
 	rm -rf $(BUILD) $(ASAN_BUILD)

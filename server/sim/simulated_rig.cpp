@@ -117,6 +117,9 @@ rig::SimulationState SimulatedRig::simulationState() const {
   state.physical = physicalAngles(state.time_s);
   state.commanded = commandedAngles();
   state.true_depth_mm = renderer_->head().depthOf(state.physical, state.target_mm);
+  for (geometry::Eye eye : {geometry::Eye::Left, geometry::Eye::Right}) {
+    state.target_px[static_cast<int>(eye)] = renderer_->project(state.physical, eye, state.target_mm);
+  }
   state.motion = TargetMotion::motionName(target_->config().motion);
   state.profile = profile_.name;
   return state;

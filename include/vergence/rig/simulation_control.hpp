@@ -2,6 +2,8 @@
 // Only a simulated rig offers it; on hardware the Rig has none and /api/sim answers 404.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json_fwd.hpp>
@@ -20,6 +22,9 @@ struct SimulationState {
   geometry::HeadAngles commanded;    // what the Maestro is sending
   std::string motion;                // fixed | line | circle | figure_eight | random_walk
   std::string profile;               // ideal | seed-like
+  // Where the target's centre is in each eye's image (left, right) through the true cameras at
+  // the physical angles (pixel edges, as CameraModel); nullopt behind an eye.
+  std::array<std::optional<cv::Point2d>, 2> target_px;
 };
 
 class SimulationControl {

@@ -1,0 +1,327 @@
+// vergence-experiment: the seed's depth experiment (its chapter 4) on the simulated rig,
+// stepped and headless: a progress bar on stderr, the tables beside the seed's on stdout, and
+// CSV, JSON and SVG files in --out. Every mode x baseline x profile given runs on a fresh rig.
+// --protocol moving runs issue 11's moving targets instead, for every automatic mode.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vergence/app/rig_factory.hpp"
+#include "vergence/config/config_loader.hpp"
+#include "vergence/control/controller_factory.hpp"
+#include "vergence/experiment/depth_report.hpp"
+#include "vergence/experiment/moving_target.hpp"
+#include "vergence/experiment/progress_line.hpp"
+#include "vergence/experiment/report_files.hpp"
+#include "vergence/loop/control_loop.hpp"
+
+namespace {
+
+using namespace vergence;
+
+constexpr const char* kUsage =
+    "usage: vergence-experiment [--config FILE] [--mode LIST] [--baseline LIST] [--profile LIST]\n"
+    "                           [--samples N] [--distances LIST] [--max-frames N] [--read-frames "
+    "N]\n"
+    "                           [--out DIR] [--quiet] [--protocol depth|moving]\n"
+    "  --config FILE     the simulated rig to run on (default: built-in defaults); sim.realtime "
+    "is\n"
+    "                    forced to false: the simulation is stepped, as fast as the machine "
+    "allows\n"
+    "  --mode LIST       modes, comma-separated (default geometric), e.g. geometric,gradual\n"
+    "  --baseline LIST   baselines in mm (default: the configuration's), e.g. 100,250\n"
+    "  --profile LIST    simulated error profiles (default: the configuration's), e.g. "
+    "ideal,seed-like\n"
+    "  --samples N       samples per distance (default 5)\n"
+    "  --distances LIST  distances in cm, e.g. 20,45,90, or seed (default: the seed's 18)\n"
+    "  --max-frames N    frames to wait for a reading before it counts as failed (default 600)\n"
+    "  --read-frames N   further settled frames averaged into a reading (default 4)\n"
+    "  --out DIR         write result.json, trials.csv, summary.csv, table.txt, figure_4_2.svg "
+    "per\n"
+    "                    run and summary.json, tables.txt, figure_5_1.svg over all runs\n"
+    "  --quiet           no progress bar\n"
+    "  --protocol moving issue 11's moving targets (figure-eight at 100 and 300 mm/s, a step from\n"
+    "                    150 to 30 cm) for every automatic mode (or those --mode lists); writes\n"
+    "                    moving.json, moving.csv and moving.md\n"
+    "Exit status: 0 when every run completed, 1 when one ended early, 2 on bad arguments.\n";
+
+struct Arguments {
+  std::string config_path;
+  std::vector<std::string> modes{"geometric"};
+  std::vector<double> baselines_mm;
+  std::vector<std::string> profiles;
+  experiment::DepthExperimentOptions options;
+  std::string out;
+  bool quiet = false;
+  bool modes_given = false;
+  std::string protocol = "depth";
+};
+
+std::vector<std::string> splitList(const std::string& text) {
+  std::vector<std::string> items;
+  std::stringstream stream(text);
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    if (!item.empty()) items.push_back(item);
+  }
+  return items;
+}
+
+double positiveNumber(const std::string& option, const std::string& text) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(value > 0))
+    throw std::invalid_argument(option + ": \"" + text + "\" is not a positive number");
+  return value;
+}
+
+int wholeNumber(const std::string& option, const std::string& text) {
+  const double value = positiveNumber(option, text);
+  if (value != static_cast<int>(value))
+    throw std::invalid_argument(option + ": \"" + text + "\" is not a whole number");
+  return static_cast<int>(value);
+}
+
+Arguments parseArguments(int argc, char** argv) {
+  Arguments args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    if (arg == "--quiet") {
+      args.quiet = true;
+      continue;
+    }
+    if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value (or is unknown)");
+    const std::string value = argv[++i];
+    if (arg == "--config") {
+      args.config_path = value;
+    } else if (arg == "--mode") {
+      args.modes = splitList(value);
+      args.modes_given = true;
+    } else if (arg == "--protocol") {
+      if (value != "depth" && value != "moving")
+        throw std::invalid_argument("--protocol: depth or moving");
+      args.protocol = value;
+    } else if (arg == "--baseline") {
+      args.baselines_mm.clear();
+      for (const auto& item : splitList(value))
+        args.baselines_mm.push_back(positiveNumber(arg, item));
+    } else if (arg == "--profile") {
+      args.profiles = splitList(value);
+    } else if (arg == "--samples") {
+      args.options.samples = wholeNumber(arg, value);
+    } else if (arg == "--distances") {
+      try {
+        args.options.distances_mm = experiment::parseDistancesCm(value);
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(arg + ": " + e.what());
+      }
+    } else if (arg == "--max-frames") {
+      args.options.limits.max_frames = wholeNumber(arg, value);
+    } else if (arg == "--read-frames") {
+      args.options.limits.read_frames = value == "0" ? 0 : wholeNumber(arg, value);
+    } else if (arg == "--out") {
+      args.out = value;
+    } else {
+      throw std::invalid_argument("unknown argument " + arg);
+    }
+  }
+  if (args.protocol == "moving" && !args.modes_given) {
+    args.modes.clear();
+    for (const std::string& mode : control::controllerModes()) {
+      if (mode != "manual") args.modes.push_back(mode);
+    }
+  }
+  if (args.modes.empty()) throw std::invalid_argument("--mode: give at least one mode");
+  for (const std::string& mode : args.modes) {
+    experiment::DepthExperimentOptions check = args.options;
+    check.mode = mode;
+    if (std::string why = experiment::optionsProblem(check); !why.empty())
+      throw std::invalid_argument(why);
+  }
+  return args;
+}
+
+// Prints progress on stderr: redrawn in place on a terminal, a line per sample otherwise.
+class ProgressPrinter {
+ public:
+  ProgressPrinter(bool quiet, int samples, std::string run)
+      : quiet_(quiet),
+        terminal_(isatty(STDERR_FILENO) == 1),
+        samples_(samples),
+        run_(std::move(run)) {}
+
+  void operator()(const experiment::DepthProgress& p) {
+    if (quiet_) return;
+    const std::string line = experiment::progressLine(p, samples_, run_);
+    const bool last = p.phase == "done" || p.phase == "ended";
+    if (terminal_) {
+      std::cerr << "\r" << line << "\033[K" << (last ? "\n" : "") << std::flush;
+    } else if (const int tenth =
+                   static_cast<int>(10 * p.trials_done / std::max<std::size_t>(1, p.trials_total));
+               last || p.sample != last_sample_ || tenth != last_tenth_) {
+      // A log, not a terminal: a line per sample and per tenth of the run.
+      std::cerr << line << "\n";
+      last_sample_ = p.sample;
+      last_tenth_ = tenth;
+    }
+  }
+
+ private:
+  bool quiet_;
+  bool terminal_;
+  int samples_;
+  std::string run_;
+  int last_sample_ = -1;
+  int last_tenth_ = -1;
+};
+
+experiment::RunOutput runOne(const Config& config, const std::string& mode, const Arguments& args,
+                             const std::string& run_name) {
+  const std::unique_ptr<rig::Rig> rig = app::makeRig(config);
+  rig::SimulationControl* simulation = rig->simulation();
+  if (simulation == nullptr) {
+    throw std::runtime_error(
+        "this configuration describes real hardware; vergence-experiment runs on the simulated rig "
+        "(on a real head use the server's POST /api/experiments, which prompts the operator)");
+  }
+  loop::ControlLoop loop(config, *rig, nullptr);
+  experiment::SteppedObserver observer(loop);
+  experiment::SimulatedPlacer placer(*simulation);
+  experiment::Bench bench{loop, observer, placer, rig->clock()};
+  experiment::DepthExperimentOptions options = args.options;
+  options.mode = mode;
+  ProgressPrinter printer(args.quiet, options.samples, run_name);
+  experiment::DepthCallbacks callbacks;
+  callbacks.progress = [&printer](const experiment::DepthProgress& p) { printer(p); };
+  experiment::RunOutput run;
+  run.result = experiment::runDepthExperiment(bench, options, {}, callbacks);
+  run.summary = experiment::summarise(run.result, config, config.sim.profile);
+  run.name = experiment::runFolderName(run.summary);
+  return run;
+}
+
+// Every mode on every scenario, each on a fresh rig.
+int runMoving(const Config& base, const Arguments& args) {
+  std::vector<experiment::MovingResult> results;
+  const auto scenarios = experiment::movingScenarios();
+  for (const std::string& profile : args.profiles) {
+    for (const std::string& mode : args.modes) {
+      for (const auto& scenario : scenarios) {
+        Config config = base;
+        config.sim.profile = profile;
+        config.rig.baseline_mm = args.baselines_mm.front();
+        validateConfig(config);
+        const std::unique_ptr<rig::Rig> rig = app::makeRig(config);
+        rig::SimulationControl* simulation = rig->simulation();
+        if (simulation == nullptr)
+          throw std::runtime_error("vergence-experiment runs on the simulated rig only");
+        loop::ControlLoop loop(config, *rig, nullptr);
+        experiment::SteppedObserver observer(loop);
+        if (!args.quiet)
+          std::cerr << "moving target: " << mode << ", " << scenario.name << ", " << profile
+                    << std::endl;
+        experiment::MovingResult r =
+            experiment::runMovingScenario(loop, observer, *simulation, rig->clock(), mode, scenario,
+                                          {rig->cameras().width(), rig->cameras().height()});
+        if (args.profiles.size() > 1) r.mode += " (" + profile + ")";
+        results.push_back(r);
+      }
+    }
+  }
+  const std::string table = experiment::movingTable(results);
+  std::cout << table;
+  if (!args.out.empty()) {
+    std::filesystem::create_directories(args.out);
+    const std::filesystem::path out(args.out);
+    experiment::writeTextFile(out / "moving.md", table);
+    experiment::writeTextFile(out / "moving.csv", experiment::movingCsv(results));
+    experiment::writeTextFile(out / "moving.json",
+                              experiment::movingJson(results).dump(
+                                  2, ' ', false, nlohmann::json::error_handler_t::replace) +
+                                  "\n");
+    std::cout << "files written to " << args.out << "\n";
+  }
+  bool complete = true;
+  for (const auto& r : results) complete = complete && r.error.empty();
+  return complete ? 0 : 1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Arguments args;
+  Config base;
+  try {
+    args = parseArguments(argc, argv);
+    if (!args.config_path.empty()) base = loadConfigFile(args.config_path);
+    base.sim.realtime = false;
+    validateConfig(base);
+  } catch (const std::exception& e) {
+    std::cerr << "vergence-experiment: " << e.what() << "\n" << kUsage;
+    return 2;
+  }
+  if (args.baselines_mm.empty()) args.baselines_mm.push_back(base.rig.baseline_mm);
+  if (args.profiles.empty()) args.profiles.push_back(base.sim.profile);
+  if (args.protocol == "moving") {
+    try {
+      return runMoving(base, args);
+    } catch (const std::exception& e) {
+      std::cerr << "vergence-experiment: " << e.what() << "\n";
+      return 2;
+    }
+  }
+  const std::size_t total = args.modes.size() * args.baselines_mm.size() * args.profiles.size();
+  std::vector<experiment::RunOutput> runs;
+  bool all_complete = true;
+  try {
+    for (const std::string& profile : args.profiles) {
+      for (double baseline : args.baselines_mm) {
+        for (const std::string& mode : args.modes) {
+          Config config = base;
+          config.sim.profile = profile;
+          config.rig.baseline_mm = baseline;
+          validateConfig(config);
+          char name[160];
+          std::snprintf(name, sizeof name, "%s, %.0f mm, %s (run %zu/%zu)", mode.c_str(), baseline,
+                        profile.c_str(), runs.size() + 1, total);
+          experiment::RunOutput run = runOne(config, mode, args, name);
+          std::cout << experiment::depthTable(run.summary);
+          if (!run.result.complete) {
+            std::cout << "ended early: " << run.result.error << "\n";
+            all_complete = false;
+          }
+          std::cout << std::endl;
+          if (!args.out.empty())
+            experiment::writeRunFiles(std::filesystem::path(args.out) / run.name, run);
+          runs.push_back(std::move(run));
+        }
+      }
+    }
+    std::vector<experiment::DepthSummary> summaries;
+    for (const auto& run : runs) summaries.push_back(run.summary);
+    std::cout << experiment::comparisonTable(summaries);
+    if (!args.out.empty()) {
+      experiment::writeOverviewFiles(args.out, runs);
+      std::cout << "files written to " << args.out << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "vergence-experiment: " << e.what() << "\n";
+    return 2;
+  }
+  return all_complete ? 0 : 1;
+}
