@@ -164,6 +164,7 @@ void HttpServer::configure(Services& services) {
   registerHealthRoutes(router_, services);
   registerSimRoutes(router_, services);
   registerEventRoutes(router_, services);
+  registerExperimentRoutes(router_, services);
   registerStreamRoutes(router_, services);
   registerStaticRoutes(router_, services);
   registerOpenApiRoutes(router_);

@@ -16,9 +16,10 @@ Application::Application(const Config& config, std::unique_ptr<rig::Rig> rig)
       shared_config_(config_),
       stream_clients_(config_.http.max_stream_clients),
       event_clients_(api::kMaxEventClients) {
+  experiments_ = std::make_unique<experiment::ExperimentManager>(*loop_, *rig_, config_);
   services_ = std::make_unique<api::Services>(api::Services{
       *loop_, hub_, *rig_, shared_config_, stream_clients_, event_clients_, requests_,
-      api::findWebRoot(config_.http.web_root)});
+      *experiments_, api::findWebRoot(config_.http.web_root)});
   http_ = std::make_unique<api::HttpServer>(*services_, config_.http);
 }
 
@@ -40,6 +41,7 @@ void Application::stop() {
   running_ = false;
   hub_.close();   // wakes every stream and event client so their pool threads return
   http_->stop();
+  experiments_->shutdown();  // it watches the loop: it ends before the loop does
   loop_->stop();
   applyOnExit();
 }

@@ -11,13 +11,16 @@ namespace {
 
 using nlohmann::json;
 
-// A concrete URL for a documented path: each {name} replaced by its first enum value.
+// A concrete URL for a documented path: each {name} replaced by its first enum value (or its
+// first example, for an id the server makes: the paths come sorted, so POST /api/experiments
+// has made experiment 1 before /api/experiments/{id} is tried).
 std::string concretePath(const std::string& path, const json& operation) {
   std::string result = path;
   for (const json& parameter : operation.value("parameters", json::array())) {
     if (parameter["in"] != "path") continue;
     const std::string placeholder = "{" + parameter["name"].get<std::string>() + "}";
-    const std::string value = parameter["schema"]["enum"][0];
+    const json& schema = parameter["schema"];
+    const std::string value = schema.contains("enum") ? schema["enum"][0] : schema["examples"][0];
     result.replace(result.find(placeholder), placeholder.size(), value);
   }
   return result;
@@ -30,6 +33,7 @@ std::optional<std::string> exampleBody(const std::string& method, const std::str
   if (method == "post" && path == "/api/look") return R"({"point_mm": {"x": 0, "y": 0, "z": 700}})";
   if (method == "patch" && path == "/api/config") return R"({"control": {"converge_tolerance_px": 2.0}})";
   if (method == "put" && path == "/api/sim/target") return R"({"position_mm": {"x": 0, "y": 0, "z": 600}})";
+  if (method == "post" && path == "/api/experiments") return R"({"samples": 1, "distances_cm": [60]})";
   return std::nullopt;
 }
 

@@ -18,6 +18,8 @@ class HardwareLookingRig : public rig::Rig {
   rig::StereoCamera& cameras() override { return inner_->cameras(); }
   rig::ServoController& servos() override { return inner_->servos(); }
   rig::SimulationControl* simulation() override { return nullptr; }
+  // What the server cannot see: the test plays the operator who moves the face.
+  rig::SimulationControl& hiddenSimulation() { return *inner_->simulation(); }
 
  private:
   std::unique_ptr<rig::Rig> inner_;

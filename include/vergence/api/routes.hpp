@@ -18,6 +18,8 @@ void registerSimRoutes(Router& router, Services& services);
 void registerStreamRoutes(Router& router, Services& services);
 // /api/events (Server-Sent Events)
 void registerEventRoutes(Router& router, Services& services);
+// /api/experiments (the seed's depth experiment beside the live loop)
+void registerExperimentRoutes(Router& router, Services& services);
 // the dashboard's static files
 void registerStaticRoutes(Router& router, Services& services);
 // /api/openapi.json, made from every route registered before it

@@ -1,5 +1,6 @@
 // What the route areas may use: the loop (commands, status), the frame hub, the rig (only for
-// its simulation control), the running configuration and the client caps. Borrowed, not owned.
+// its simulation control), the running configuration, the client caps and the experiments.
+// Borrowed, not owned.
 #pragma once
 
 #include <string>
@@ -7,6 +8,7 @@
 #include "vergence/api/client_limiter.hpp"
 #include "vergence/api/request_counters.hpp"
 #include "vergence/api/shared_config.hpp"
+#include "vergence/experiment/experiment_manager.hpp"
 #include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
 #include "vergence/rig/rig.hpp"
@@ -21,6 +23,7 @@ struct Services {
   ClientLimiter& streams;   // MJPEG clients, http.max_stream_clients
   ClientLimiter& events;    // SSE clients
   RequestCounters& requests;
+  experiment::ExperimentManager& experiments;
   std::string web_root;     // folder of index.html, app.js, style.css
 };
 

@@ -12,6 +12,7 @@
 #include "vergence/api/services.hpp"
 #include "vergence/api/shared_config.hpp"
 #include "vergence/config/config.hpp"
+#include "vergence/experiment/experiment_manager.hpp"
 #include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
 #include "vergence/rig/rig.hpp"
@@ -46,6 +47,7 @@ class Application {
   std::unique_ptr<rig::Rig> rig_;
   hub::FrameHub hub_;
   std::unique_ptr<loop::ControlLoop> loop_;
+  std::unique_ptr<experiment::ExperimentManager> experiments_;
   api::SharedConfig shared_config_;
   api::ClientLimiter stream_clients_;
   api::ClientLimiter event_clients_;
