@@ -48,7 +48,7 @@ std::string findWebRoot(const std::string& configured) {
 
 void registerStaticRoutes(Router& router, Services& services) {
   nlohmann::json op = doc::operation("A dashboard file (app.js, style.css, index.html)", "dashboard", "text/plain");
-  doc::withParameter(op, "file", "path", {{"type", "string"}, {"enum", {"index.html", "app.js", "style.css"}}},
+  doc::withParameter(op, "file", "path", {{"type", "string"}, {"enum", {"index.html", "app.js", "style.css", "experiments.js"}}},
                      "file name");
   doc::withError(op, 404, "no such file");
   router.add(Method::Get, "/{file}", op,

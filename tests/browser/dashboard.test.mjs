@@ -1,6 +1,7 @@
 // End-to-end: the real server on a free loopback port, the dashboard in Debian's chromium
 // (headless, driven by playwright-core). Checks the views update, the mode switch, a jog, the
-// depth, and writes a screenshot under the build folder.
+// depth, a short experiment from the Experiments card, and writes a screenshot under the build
+// folder.
 // Args: <server binary> <build dir>
 import { spawn } from 'node:child_process';
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -138,6 +139,23 @@ async function main() {
     await page.click('#modes button[data-mode="geometric"]');
     await eventually('back in geometric mode', async () => (await api('GET', '/api/status')).body.mode === 'geometric');
     await eventually('a depth reading again', async () => /^\d+$/.test(await page.textContent('#depth-value')), 300);
+    // The Experiments card: a short depth experiment started with options, its progress, the
+    // live table and the plot; the server runs it beside the loop and gives the mode back.
+    await page.fill('#exp-samples', '1');
+    await page.fill('#exp-distances', '60');
+    await page.selectOption('#exp-mode', 'geometric');
+    await page.click('#exp-start');
+    await eventually('the experiment runs', async () => (await api('GET', '/api/experiments')).body.running !== null);
+    await eventually('the card shows it done', async () => /· done$/.test(await page.textContent('#exp-state')), 1800);
+    const rows = await page.$$eval('#exp-table tr', (trs) => trs.map((tr) => [...tr.children].map((c) => c.textContent)));
+    assert.equal(rows.length, 2, `a header and the distance: ${JSON.stringify(rows)}`);
+    assert.deepEqual(rows.slice(1).map((r) => r[0]), ['60']);
+    for (const r of rows.slice(1)) assert.ok(Math.abs(Number(r[1]) - Number(r[0])) < 0.03 * Number(r[0]), `reading ${r}`);
+    assert.equal(await page.$eval('#exp-bar', (el) => el.style.width), '100%');
+    await eventually('the plot is shown', () => page.$eval('#exp-plot', (img) => img.complete && img.naturalWidth > 0));
+    assert.match(await page.textContent('#exp-summary'), /eq\. 5\.1 \d+\.\d+ cm \(seed \d+\.\d+ cm\)/);
+    assert.equal((await api('GET', '/api/status')).body.mode, 'geometric');
+
     await sleep(1500);  // let the plot gather a little history for the picture
     const shot = path.join(work, 'dashboard.png');
     await page.screenshot({ path: shot });
@@ -157,7 +175,7 @@ async function main() {
       (await page.$eval('#view-left', (img) => img.naturalWidth === 640)) &&
       !(await page.locator('#view-left').screenshot()).equals(leftShot));
     assert.ok(frameAfter > 0);
-    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel');
+    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel, experiments');
   } finally {
     await context.close();
     rmSync(profile, { recursive: true, force: true });
