@@ -207,12 +207,23 @@ function applyStatus(s) {
   updateSimCompare();
 }
 
+// One camera's latency and where its timestamps come from, e.g. "100 ms arrival".
+function cameraTiming(camera) {
+  const latency = camera.latency_ms == null ? '? ms' : `${fmt(camera.latency_ms, 0)} ms`;
+  return `${latency} ${String(camera.timestamp_source).replace('_', ' ')}`;
+}
+
 function updateSystem(s) {
   $('sys-loop').textContent = `${fmt(s.loop_hz, 1)} Hz`;
   $('sys-detect').textContent = `${fmt(s.detect_ms, 1)} ms`;
   $('sys-latency').textContent = `${fmt(s.latency_ms, 1)} ms`;
   const c = s.cameras || {};
   $('sys-cameras').textContent = c.left ? `${fmt(c.left.fps, 0)} / ${fmt(c.right.fps, 0)} fps` : '–';
+  $('sys-timing').textContent = c.left ? `${cameraTiming(c.left)} / ${cameraTiming(c.right)}` : '–';
+  $('sys-timing').title = c.left
+    ? ['left', 'right'].map((eye) => `${eye}: ${c[eye].timestamp_source} (${c[eye].timestamp_detail}), ` +
+        `latency ${c[eye].latency_origin}, ±${fmt(c[eye].timing_uncertainty_ms, 0)} ms`).join('\n')
+    : '';
   $('sys-dropped').textContent = `${s.frames_dropped ?? '–'}`;
   const sc = s.servo_controller || {};
   $('sys-servos').textContent = sc.device ? `${sc.device} ${sc.connected ? '✓' : '✗'}` : '–';

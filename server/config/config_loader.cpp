@@ -1,6 +1,7 @@
 // Loads the JSON configuration into typed structs, strictly (see config_loader.hpp).
 #include "vergence/config/config_loader.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -25,6 +26,7 @@ const std::vector<std::string> kOnExit{"off", "neutral", "hold"};
 const std::vector<std::string> kTriggers{"continuous", "on_command"};
 const std::vector<std::string> kMotions{"fixed", "line", "circle", "figure_eight", "random_walk"};
 const std::vector<std::string> kProfiles{"ideal", "seed-like"};
+const std::vector<std::string> kSimTimestamps{"exposure", "arrival"};
 const std::vector<std::string> kModes{"gradual", "geometric", "manual"};
 
 void readHttp(JsonReader r, HttpConfig& http) {
@@ -59,6 +61,32 @@ CameraCalibration readCalibration(JsonReader r) {
   return c;
 }
 
+// A latency in ms, or null for unknown.
+std::optional<double> readLatency(const json& value, const std::string& path) {
+  if (value.is_null()) return std::nullopt;
+  if (!value.is_number() || !std::isfinite(value.get<double>())) {
+    throw ConfigError(path + ": " + value.dump() + " is not a number of milliseconds (or null)");
+  }
+  const double ms = value.get<double>();
+  if (ms < 0 || ms > 10000) throw ConfigError(path + ": " + value.dump() + " is outside 0..10000");
+  return ms;
+}
+
+// cameras.latency_ms: one number for both cameras, or {"left": ms, "right": ms}.
+void readLatencies(JsonReader& r, CamerasConfig& cameras) {
+  if (!r.has("latency_ms")) return;
+  const std::string path = r.pathOf("latency_ms");
+  const json& value = r.raw("latency_ms");
+  if (!value.is_object()) {
+    cameras.left_latency_ms = cameras.right_latency_ms = readLatency(value, path);
+    return;
+  }
+  JsonReader lr(value, path);
+  if (lr.has("left")) cameras.left_latency_ms = readLatency(lr.raw("left"), lr.pathOf("left"));
+  if (lr.has("right")) cameras.right_latency_ms = readLatency(lr.raw("right"), lr.pathOf("right"));
+  lr.finish();
+}
+
 void readCameras(JsonReader r, CamerasConfig& cameras) {
   r.string("left", cameras.left);
   r.string("right", cameras.right);
@@ -72,6 +100,7 @@ void readCameras(JsonReader r, CamerasConfig& cameras) {
     if (const json* rr = cr.object("right")) cameras.right_calibration = readCalibration(JsonReader(*rr, cr.pathOf("right")));
     cr.finish();
   }
+  readLatencies(r, cameras);
   r.finish();
 }
 
@@ -167,6 +196,8 @@ void readSim(JsonReader r, SimConfig& s) {
   r.unsignedInteger("seed", s.seed);
   r.boolean("realtime", s.realtime);
   r.integer("latency_frames", s.latency_frames, 0, 100);
+  r.number("latency_ms", s.latency_ms, 0, 10000);
+  if (int i = r.choice("timestamps", kSimTimestamps); i >= 0) s.stamp_exposure = i == 0;
   if (r.has("noise_sigma")) { double v = 0; r.number("noise_sigma", v, 0, 100); s.noise_sigma = v; }
   if (r.has("blur_sigma")) { double v = 0; r.number("blur_sigma", v, 0, 50); s.blur_sigma = v; }
   r.string("face_image", s.face_image, true);
@@ -267,8 +298,13 @@ json configToJson(const Config& c) {
     if (c.cameras.right_calibration) cal["right"] = calibrationToJson(*c.cameras.right_calibration);
     cameras["calibration"] = cal;
   }
+  const auto latency = [](const std::optional<double>& ms) { return ms ? json(*ms) : json(nullptr); };
+  cameras["latency_ms"] = {{"left", latency(c.cameras.left_latency_ms)},
+                           {"right", latency(c.cameras.right_latency_ms)}};
   json sim = {{"profile", c.sim.profile}, {"seed", c.sim.seed}, {"realtime", c.sim.realtime},
-              {"latency_frames", c.sim.latency_frames}, {"face_image", c.sim.face_image},
+              {"latency_frames", c.sim.latency_frames}, {"latency_ms", c.sim.latency_ms},
+              {"timestamps", kSimTimestamps[c.sim.stamp_exposure ? 0 : 1]},
+              {"face_image", c.sim.face_image},
               {"face_width_mm", c.sim.face_width_mm},
               {"target", {{"motion", kMotions[static_cast<int>(c.sim.target.motion)]},
                           {"position_mm", c.sim.target.position_mm},

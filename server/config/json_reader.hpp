@@ -34,6 +34,8 @@ class JsonReader {
   // A nested object: nullptr when the key is absent.
   const nlohmann::json* object(const std::string& key);
   const nlohmann::json* array(const std::string& key);
+  // Any value, marked as read; the caller checks it.
+  const nlohmann::json& raw(const std::string& key) { return value(key); }
 
   // Refuses every key that was not read.
   void finish() const;

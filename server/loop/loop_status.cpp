@@ -23,9 +23,18 @@ nlohmann::json faceJson(const std::optional<FaceBox>& face) {
 }
 
 nlohmann::json cameraJson(const rig::CameraState& c) {
-  return {{"source", c.source}, {"ok", c.ok},         {"error", c.error},
-          {"fps", c.fps},       {"frames", c.frames}, {"dropped", c.dropped},
-          {"reopen_attempts", c.reopen_attempts}};
+  return {{"source", c.source},
+          {"ok", c.ok},
+          {"error", c.error},
+          {"fps", c.fps},
+          {"frames", c.frames},
+          {"dropped", c.dropped},
+          {"reopen_attempts", c.reopen_attempts},
+          {"timestamp_source", rig::timestampSourceName(c.timestamp_source)},
+          {"timestamp_detail", c.timestamp_detail},
+          {"latency_ms", c.latency_s ? nlohmann::json(1000.0 * *c.latency_s) : nlohmann::json(nullptr)},
+          {"latency_origin", rig::latencyOriginName(c.latency_origin)},
+          {"timing_uncertainty_ms", 1000.0 * c.timing_uncertainty_s}};
 }
 
 }  // namespace

@@ -9,6 +9,11 @@
 
 namespace vergence::rig {
 
+namespace {
+// OpenCV's reader hides whatever stamp the source had (a driver's, an X-Timestamp).
+constexpr const char* kArrivalDetail = "arrival: OpenCV gives no exposure stamp";
+}  // namespace
+
 SourceKind classifySource(const std::string& source) {
   if (!source.empty() && std::all_of(source.begin(), source.end(), [](unsigned char c) { return std::isdigit(c); })) {
     return SourceKind::DeviceIndex;
@@ -19,9 +24,12 @@ SourceKind classifySource(const std::string& source) {
 }
 
 OpenCvCamera::OpenCvCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff)
-    : request_(std::move(request)), kind_(classifySource(request_.source)), clock_(clock), backoff_(backoff) {
+    : request_(std::move(request)), kind_(classifySource(request_.source)), clock_(clock), backoff_(backoff),
+      latency_(request_.latency_s) {
   state_.source = request_.source;
   state_.error = "not opened yet";
+  state_.timestamp_source = TimestampSource::Arrival;
+  state_.timestamp_detail = kArrivalDetail;
   thread_ = std::jthread([this](std::stop_token stop) { run(stop); });
 }
 
@@ -71,7 +79,7 @@ void OpenCvCamera::failed(const std::string& why) {
   state_.error = request_.source + ": " + why;
 }
 
-void OpenCvCamera::publish(cv::Mat image, double timestamp) {
+void OpenCvCamera::publish(cv::Mat image, double arrival_s) {
   // The camera model is built for the configured size; a camera that grants another one is
   // scaled to it, so pixels and the model always agree.
   if (image.cols != request_.width || image.rows != request_.height) {
@@ -81,14 +89,24 @@ void OpenCvCamera::publish(cv::Mat image, double timestamp) {
   std::lock_guard lock(mutex_);
   const std::uint64_t sequence = newest_ ? newest_->sequence + 1 : 1;
   if (newest_ && newest_->sequence > taken_) ++state_.dropped;
-  newest_ = Frame{std::move(image), timestamp, sequence};
+  // OpenCV hides any stamp the source had: arrival minus the latency is all there is.
+  const ExposureEstimate exposure = latency_.exposure(TimestampSource::Arrival, arrival_s);
+  Frame frame;
+  frame.image = std::move(image);
+  frame.timestamp_s = exposure.timestamp_s;
+  frame.sequence = sequence;
+  frame.arrival_s = arrival_s;
+  frame.timestamp_source = TimestampSource::Arrival;
+  frame.timing_uncertainty_s = exposure.uncertainty_s;
+  newest_ = std::move(frame);
+  state_.timing_uncertainty_s = exposure.uncertainty_s;
   state_.ok = true;
   state_.error.clear();
   ++state_.frames;
   ++rate_window_frames_;
-  if (timestamp - rate_window_start_ >= 1.0) {
-    state_.fps = rate_window_frames_ / (timestamp - rate_window_start_);
-    rate_window_start_ = timestamp;
+  if (arrival_s - rate_window_start_ >= 1.0) {
+    state_.fps = rate_window_frames_ / (arrival_s - rate_window_start_);
+    rate_window_start_ = arrival_s;
     rate_window_frames_ = 0;
   }
   arrived_.notify_all();
@@ -144,7 +162,10 @@ std::optional<Frame> OpenCvCamera::newerThan(std::uint64_t after, double timeout
 
 CameraState OpenCvCamera::state() const {
   std::lock_guard lock(mutex_);
-  return state_;
+  CameraState state = state_;
+  state.latency_s = latency_.latencyS();
+  state.latency_origin = latency_.origin();
+  return state;
 }
 
 }  // namespace vergence::rig

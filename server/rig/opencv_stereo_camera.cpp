@@ -7,8 +7,10 @@ namespace vergence::rig {
 
 OpenCvStereoCamera::OpenCvStereoCamera(const CamerasConfig& config, const Clock& clock, BackoffPolicy backoff)
     : clock_(clock), width_(config.width), height_(config.height) {
-  left_ = std::make_unique<OpenCvCamera>(CameraRequest{config.left, config.width, config.height, config.fps}, clock, backoff);
-  right_ = std::make_unique<OpenCvCamera>(CameraRequest{config.right, config.width, config.height, config.fps}, clock, backoff);
+  left_ = std::make_unique<OpenCvCamera>(
+      CameraRequest{config.left, config.width, config.height, config.fps, configuredLatencyS(config, 0)}, clock, backoff);
+  right_ = std::make_unique<OpenCvCamera>(
+      CameraRequest{config.right, config.width, config.height, config.fps, configuredLatencyS(config, 1)}, clock, backoff);
 }
 
 std::optional<StereoFrame> OpenCvStereoCamera::next(double timeout_s) {
@@ -24,6 +26,11 @@ std::optional<StereoFrame> OpenCvStereoCamera::next(double timeout_s) {
   std::lock_guard lock(mutex_);
   last_skew_s_ = pair.skewS();
   return pair;
+}
+
+void OpenCvStereoCamera::setLatencyS(int eye, std::optional<double> latency_s) {
+  checkEye(eye);
+  (eye == 0 ? left_ : right_)->setLatencyS(latency_s);
 }
 
 StereoCameraStatus OpenCvStereoCamera::status() const {

@@ -51,6 +51,7 @@ ErrorProfile ErrorProfile::fromConfig(const Config& config) {
   if (config.sim.noise_sigma) p.noise_sigma = *config.sim.noise_sigma;
   if (config.sim.blur_sigma) p.blur_sigma = *config.sim.blur_sigma;
   p.latency_frames = config.sim.latency_frames;
+  p.latency_ms = config.sim.latency_ms;
   return p;
 }
 

@@ -77,9 +77,15 @@ SimulatedRig::SimulatedRig(const Config& config)
                                                        channelPhysics(config.servos, profile_));
   target_ = std::make_unique<TargetMotion>(config.sim.target, config.sim.seed, clock_->now());
   renderer_ = makeRenderer(config, profile_);
-  const SimulatedCameraSettings settings{config.cameras.fps, profile_.blur_sigma,
-                                         profile_.noise_sigma, profile_.latency_frames,
-                                         config.sim.seed};
+  SimulatedCameraSettings settings;
+  settings.fps = config.cameras.fps;
+  settings.blur_sigma = profile_.blur_sigma;
+  settings.noise_sigma = profile_.noise_sigma;
+  settings.latency_s = profile_.latency_ms / 1000.0 + profile_.latency_frames / config.cameras.fps;
+  settings.stamp_exposure = config.sim.stamp_exposure;
+  settings.seed = config.sim.seed;
+  settings.configured_latency_s = {rig::configuredLatencyS(config.cameras, 0),
+                                   rig::configuredLatencyS(config.cameras, 1)};
   const auto world = [this](double time_s) {
     return WorldState{physicalAngles(time_s), target_->position(time_s)};
   };

@@ -49,6 +49,19 @@ TEST_F(StreamApi, EachEyeStreamsDecodableFramesOfTheCameraSize) {
   expectFrames(readMjpeg(port(), "/stream/right.mjpg", 3), 3, {320, 240});
 }
 
+TEST_F(StreamApi, TheStatusSaysWhereEachCamerasTimestampsComeFrom) {
+  const JsonReply status = request(port(), "GET", "/api/status");
+  ASSERT_EQ(status.status, 200);
+  for (const char* eye : {"left", "right"}) {
+    const json& camera = status.body["cameras"][eye];
+    EXPECT_EQ(camera["timestamp_source"], "simulated") << status.raw;
+    EXPECT_EQ(camera["latency_origin"], "unknown");
+    EXPECT_TRUE(camera["latency_ms"].is_null());
+    EXPECT_EQ(camera["timing_uncertainty_ms"], 0.0);
+    EXPECT_FALSE(camera["timestamp_detail"].get<std::string>().empty());
+  }
+}
+
 TEST_F(StreamApi, StereoIsSideBySideAndWidthScales) {
   expectFrames(readMjpeg(port(), "/stream/stereo.mjpg", 2), 2, {640, 240});
   expectFrames(readMjpeg(port(), "/stream/stereo.mjpg?width=320&quality=50&overlay=1", 2), 2, {320, 120});

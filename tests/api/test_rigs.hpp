@@ -33,12 +33,16 @@ class UnpluggedCameras : public rig::StereoCamera {
   }
   rig::StereoCameraStatus status() const override {
     rig::StereoCameraStatus status;
-    status.left = {"/dev/video8", false, "unplugged", 0, 0, 0, 1};
-    status.right = {"/dev/video9", false, "unplugged", 0, 0, 0, 1};
+    for (auto [state, device] : {std::pair{&status.left, "/dev/video8"}, std::pair{&status.right, "/dev/video9"}}) {
+      state->source = device;
+      state->error = "unplugged";
+      state->reopen_attempts = 1;
+    }
     return status;
   }
   int width() const override { return 320; }
   int height() const override { return 240; }
+  void setLatencyS(int, std::optional<double>) override {}  // never delivers: no timing to correct
 };
 
 class UnpluggedRig : public rig::Rig {

@@ -39,7 +39,7 @@ TEST(CaptureOpenCv, SourcesAreClassifiedAsTheContractSays) {
 TEST(CaptureOpenCv, AVideoFilePlaysLoopsAndIsTimestamped) {
   SteadyClock clock;
   // Played fast so that the whole clip goes by, and round again, in a second or two.
-  OpenCvCamera camera({kVideo, 640, 480, 400}, clock);
+  OpenCvCamera camera({kVideo, 640, 480, 400, {}}, clock);
   std::uint64_t last = 0;
   double last_time = -1;
   int frames = 0;
@@ -66,6 +66,50 @@ TEST(CaptureOpenCv, AVideoFilePlaysLoopsAndIsTimestamped) {
   EXPECT_TRUE(camera.state().ok);
 }
 
+// OpenCV gives no exposure stamp: a frame is its arrival minus the latency the head was told
+// (configured, then set at run time), and says how sure that is.
+TEST(CaptureOpenCv, FramesAreStampedOnArrivalMinusTheConfiguredOrSetLatency) {
+  SteadyClock clock;
+  OpenCvCamera camera({kVideo, 640, 480, 100, 0.08}, clock);
+  auto frame = camera.newerThan(0, 5.0);
+  ASSERT_TRUE(frame);
+  EXPECT_EQ(frame->timestamp_source, TimestampSource::Arrival);
+  EXPECT_NEAR(frame->timestamp_s, frame->arrival_s - 0.08, 1e-9);
+  EXPECT_DOUBLE_EQ(frame->timing_uncertainty_s, kKnownLatencyUncertaintyS);
+  CameraState state = camera.state();
+  EXPECT_EQ(state.latency_origin, LatencyOrigin::Configured);
+  EXPECT_DOUBLE_EQ(*state.latency_s, 0.08);
+  EXPECT_EQ(state.timestamp_source, TimestampSource::Arrival);
+
+  camera.setLatencyS(0.2);
+  // Frames published from now on use it; one already waiting may still carry the old one.
+  std::uint64_t last = frame->sequence;
+  for (int i = 0; i < 3; ++i) {
+    frame = camera.newerThan(last, 5.0);
+    ASSERT_TRUE(frame);
+    last = frame->sequence;
+  }
+  EXPECT_NEAR(frame->timestamp_s, frame->arrival_s - 0.2, 1e-9);
+  EXPECT_EQ(camera.state().latency_origin, LatencyOrigin::Measured);
+
+  camera.setLatencyS(std::nullopt);  // forgotten: the configured one again
+  EXPECT_EQ(camera.state().latency_origin, LatencyOrigin::Configured);
+  EXPECT_THROW(camera.setLatencyS(-0.1), std::invalid_argument);
+}
+
+TEST(CaptureOpenCv, AnUnknownLatencyLeavesTheArrivalAndALargeUncertainty) {
+  SteadyClock clock;
+  OpenCvCamera camera({kVideo, 640, 480, 100, {}}, clock);
+  const auto frame = camera.newerThan(0, 5.0);
+  ASSERT_TRUE(frame);
+  EXPECT_DOUBLE_EQ(frame->timestamp_s, frame->arrival_s);
+  EXPECT_DOUBLE_EQ(frame->timing_uncertainty_s, kUnknownArrivalLatencyUncertaintyS);
+  const CameraState state = camera.state();
+  EXPECT_EQ(state.latency_origin, LatencyOrigin::Unknown);
+  EXPECT_FALSE(state.latency_s);
+  EXPECT_FALSE(state.timestamp_detail.empty());
+}
+
 TEST(CaptureOpenCv, AMissingSourceIsNamedRetriedAndPickedUpWhenItAppears) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("vergence-capture-" + std::to_string(::getpid()));
@@ -73,7 +117,7 @@ TEST(CaptureOpenCv, AMissingSourceIsNamedRetriedAndPickedUpWhenItAppears) {
   const fs::path later = dir / "later.avi";
   fs::remove(later);
   SteadyClock clock;
-  OpenCvCamera camera({later.string(), 640, 480, 60}, clock, {0.05, 0.2});
+  OpenCvCamera camera({later.string(), 640, 480, 60, {}}, clock, {0.05, 0.2});
   EXPECT_FALSE(camera.newerThan(0, 0.3));
   const CameraState down = camera.state();
   EXPECT_FALSE(down.ok);

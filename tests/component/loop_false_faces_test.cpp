@@ -45,6 +45,7 @@ class FalseFaceCameras final : public rig::StereoCamera {
   rig::StereoCameraStatus status() const override { return inner_.status(); }
   int width() const override { return inner_.width(); }
   int height() const override { return inner_.height(); }
+  void setLatencyS(int eye, std::optional<double> latency_s) override { inner_.setLatencyS(eye, latency_s); }
   const std::vector<FalseFace>& falseFaces() const { return faces_; }
 
  private:

@@ -30,6 +30,7 @@ class UnpluggableCameras final : public rig::StereoCamera {
   }
   int width() const override { return inner_.width(); }
   int height() const override { return inner_.height(); }
+  void setLatencyS(int eye, std::optional<double> latency_s) override { inner_.setLatencyS(eye, latency_s); }
   bool unplugged = false;
 
  private:

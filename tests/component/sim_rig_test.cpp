@@ -160,6 +160,7 @@ TEST(SimRig, LatencyDeliversFramesExposedEarlier) {
     const auto frame = r->cameras().next(1);
     ASSERT_TRUE(frame);
     EXPECT_NEAR(frame->left.timestamp_s, (i - 2) / 20.0, 1e-12);  // exposed two frames ago
+    EXPECT_NEAR(frame->left.arrival_s, i / 20.0, 1e-12);
     EXPECT_NEAR(r->clock().now(), i / 20.0, 1e-12);
     EXPECT_GT(frame->left.timestamp_s, last);
     last = frame->left.timestamp_s;
@@ -173,6 +174,79 @@ TEST(SimRig, LatencyDeliversFramesExposedEarlier) {
       r->renderer().render(r->physicalAngles(0), geometry::Eye::Left, {0, 0, 600});
   EXPECT_EQ(maxDifference(stale->left.image, before), 0);
   EXPECT_GT(maxDifference(fresh->left.image, before), 0);
+}
+
+TEST(SimRig, ALatencyInMillisecondsArrivesThatLateWithTheExposureStamped) {
+  Config config = stepped();
+  config.cameras.fps = 20;
+  config.sim.latency_ms = 150;  // three frames of 50 ms
+  auto r = makeSimulatedRig(config);
+  for (int i = 1; i <= 5; ++i) {
+    const auto frame = r->cameras().next(1);
+    ASSERT_TRUE(frame);
+    const double now = i / 20.0;
+    EXPECT_NEAR(frame->left.arrival_s, now, 1e-9);
+    EXPECT_NEAR(frame->left.timestamp_s, now - 0.15, 1e-9);  // the stamp is the exposure
+    EXPECT_EQ(frame->left.timestamp_source, rig::TimestampSource::Simulated);
+    EXPECT_EQ(frame->right.timestamp_source, rig::TimestampSource::Simulated);
+    EXPECT_EQ(frame->left.timing_uncertainty_s, 0);
+  }
+  const rig::StereoCameraStatus status = r->cameras().status();
+  EXPECT_EQ(status.left.timestamp_source, rig::TimestampSource::Simulated);
+  EXPECT_EQ(status.left.latency_origin, rig::LatencyOrigin::Unknown);  // nothing was configured
+}
+
+TEST(SimRig, ArrivalStampsHideTheExposureAndOnlyTheConfiguredLatencyCorrectsThem) {
+  Config config = stepped();
+  config.cameras.fps = 20;
+  config.sim.latency_ms = 100;
+  config.sim.stamp_exposure = false;
+  auto r = makeSimulatedRig(config);
+  auto frame = r->cameras().next(1);
+  ASSERT_TRUE(frame);
+  // Told nothing, the head can only take the arrival, and says how unsure that is.
+  EXPECT_EQ(frame->left.timestamp_source, rig::TimestampSource::Arrival);
+  EXPECT_NEAR(frame->left.timestamp_s, frame->left.arrival_s, 1e-12);
+  EXPECT_NEAR(frame->left.arrival_s, 0.05, 1e-9);
+  EXPECT_DOUBLE_EQ(frame->left.timing_uncertainty_s, rig::kUnknownArrivalLatencyUncertaintyS);
+
+  // A measured latency (calibration's) is applied from the next frame on, per eye; the
+  // simulator's truth is not consulted: a wrong value gives a wrong stamp.
+  r->cameras().setLatencyS(0, 0.1);
+  r->cameras().setLatencyS(1, 0.07);
+  frame = r->cameras().next(1);
+  EXPECT_NEAR(frame->left.timestamp_s, frame->left.arrival_s - 0.1, 1e-12);
+  EXPECT_NEAR(frame->right.timestamp_s, frame->right.arrival_s - 0.07, 1e-12);
+  EXPECT_DOUBLE_EQ(frame->left.timing_uncertainty_s, rig::kKnownLatencyUncertaintyS);
+  rig::StereoCameraStatus status = r->cameras().status();
+  EXPECT_EQ(status.left.latency_origin, rig::LatencyOrigin::Measured);
+  EXPECT_DOUBLE_EQ(*status.right.latency_s, 0.07);
+  EXPECT_EQ(status.left.timestamp_source, rig::TimestampSource::Arrival);
+  EXPECT_DOUBLE_EQ(status.left.timing_uncertainty_s, rig::kKnownLatencyUncertaintyS);
+  EXPECT_THROW(r->cameras().setLatencyS(2, 0.1), std::out_of_range);
+
+  // Forgotten: back to the configuration, which has none.
+  r->cameras().setLatencyS(0, std::nullopt);
+  frame = r->cameras().next(1);
+  EXPECT_NEAR(frame->left.timestamp_s, frame->left.arrival_s, 1e-12);
+  EXPECT_EQ(r->cameras().status().left.latency_origin, rig::LatencyOrigin::Unknown);
+}
+
+TEST(SimRig, TheConfiguredLatencyCorrectsArrivalStamps) {
+  Config config = stepped();
+  config.cameras.fps = 20;
+  config.sim.latency_ms = 100;
+  config.sim.stamp_exposure = false;
+  config.cameras.left_latency_ms = config.cameras.right_latency_ms = 100;
+  auto r = makeSimulatedRig(config);
+  for (int i = 1; i <= 3; ++i) {
+    const auto frame = r->cameras().next(1);
+    ASSERT_TRUE(frame);
+    EXPECT_NEAR(frame->left.timestamp_s, i / 20.0 - 0.1, 1e-9);  // the true exposure
+  }
+  const rig::StereoCameraStatus status = r->cameras().status();
+  EXPECT_EQ(status.left.latency_origin, rig::LatencyOrigin::Configured);
+  EXPECT_DOUBLE_EQ(*status.left.latency_s, 0.1);
 }
 
 TEST(SimRig, MotionAndRealTimeDelivery) {
@@ -189,6 +263,7 @@ TEST(SimRig, MotionAndRealTimeDelivery) {
     ASSERT_TRUE(frame);
     EXPECT_GT(frame->left.sequence, last);
     EXPECT_GT(frame->left.timestamp_s, last_time);
+    EXPECT_GE(frame->left.arrival_s, frame->left.timestamp_s);
     last = frame->left.sequence;
     last_time = frame->left.timestamp_s;
   }
@@ -197,6 +272,19 @@ TEST(SimRig, MotionAndRealTimeDelivery) {
   line.motion = SimMotion::Line;
   r->setTargetMotion(line);
   EXPECT_EQ(r->simulationState().motion, "line");
+}
+
+TEST(SimRig, InRealTimeAFrameNeverArrivesBeforeItsLatencyHasPassed) {
+  Config config = stepped();
+  config.sim.realtime = true;
+  config.sim.latency_ms = 60;
+  auto r = makeSimulatedRig(config);
+  for (int i = 0; i < 4; ++i) {
+    const auto frame = r->cameras().next(5.0);
+    ASSERT_TRUE(frame);
+    EXPECT_GE(frame->left.arrival_s - frame->left.timestamp_s, 0.06 - 1e-9);
+    EXPECT_LE(frame->left.arrival_s, r->clock().now());
+  }
 }
 
 TEST(SimRig, UnknownProfileIsRefusedNamingTheKey) {

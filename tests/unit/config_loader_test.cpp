@@ -87,6 +87,38 @@ TEST(Config, MixingSourcesIsCheckedBothWays) {
   EXPECT_FALSE(c.simulatedCameras());
 }
 
+TEST(Config, CameraLatencyIsOneNumberOrOnePerEye) {
+  Config c = configFromJson(json::parse(R"({"cameras":{"latency_ms":120}})"));
+  EXPECT_EQ(c.cameras.left_latency_ms, 120.0);
+  EXPECT_EQ(c.cameras.right_latency_ms, 120.0);
+  c = configFromJson(json::parse(R"({"cameras":{"latency_ms":{"left":80,"right":null}}})"));
+  EXPECT_EQ(c.cameras.left_latency_ms, 80.0);
+  EXPECT_FALSE(c.cameras.right_latency_ms);
+  EXPECT_FALSE(configFromJson(json::object()).cameras.left_latency_ms);
+  // Echoed per eye, null when unknown, and read back the same.
+  const json echoed = configToJson(c)["cameras"]["latency_ms"];
+  EXPECT_EQ(echoed, json::parse(R"({"left":80.0,"right":null})"));
+  EXPECT_EQ(configFromJson(configToJson(c)).cameras.left_latency_ms, 80.0);
+
+  EXPECT_EQ(refusal(json::parse(R"({"cameras":{"latency_ms":-5}})")), "cameras.latency_ms: -5 is outside 0..10000");
+  EXPECT_EQ(refusal(json::parse(R"({"cameras":{"latency_ms":"100ms"}})")),
+            "cameras.latency_ms: \"100ms\" is not a number of milliseconds (or null)");
+  EXPECT_EQ(refusal(json::parse(R"({"cameras":{"latency_ms":{"left":20000}}})")),
+            "cameras.latency_ms.left: 20000 is outside 0..10000");
+  EXPECT_EQ(refusal(json::parse(R"({"cameras":{"latency_ms":{"centre":10}}})")),
+            "cameras.latency_ms.centre: unknown key");
+}
+
+TEST(Config, SimulatedCamerasHaveATrueLatencyAndAStampingMode) {
+  const Config c = configFromJson(json::parse(R"({"sim":{"latency_ms":150,"timestamps":"arrival"}})"));
+  EXPECT_EQ(c.sim.latency_ms, 150.0);
+  EXPECT_FALSE(c.sim.stamp_exposure);
+  EXPECT_TRUE(configFromJson(json::object()).sim.stamp_exposure);
+  EXPECT_EQ(configToJson(c)["sim"]["timestamps"], "arrival");
+  EXPECT_EQ(refusal(json::parse(R"({"sim":{"timestamps":"driver"}})")),
+            "sim.timestamps: \"driver\" is not one of exposure, arrival");
+}
+
 TEST(Config, EffectiveConfigRoundTrips) {
   Config c = configFromJson(json::parse(R"({"rig":{"baseline_mm":250},"servos":{"on_exit":"neutral"},
       "sim":{"profile":"seed-like","noise_sigma":2,"target":{"motion":"figure_eight"}}})"));

@@ -39,6 +39,10 @@ struct CamerasConfig {
   double hfov_deg = 75.0;
   std::optional<CameraCalibration> left_calibration;
   std::optional<CameraCalibration> right_calibration;
+  // Each camera's delay beyond its source's own stamp (the whole exposure-to-arrival delay for
+  // a source without stamps); nullopt: unknown. Calibration may measure it at run time.
+  std::optional<double> left_latency_ms;
+  std::optional<double> right_latency_ms;
 };
 
 struct JointConfig {
@@ -115,7 +119,9 @@ struct SimConfig {
   std::string profile = "ideal";  // ideal | seed-like
   unsigned seed = 1;
   bool realtime = true;           // false: stepped, a simulated clock as fast as possible
-  int latency_frames = 0;
+  int latency_frames = 0;         // the cameras' true latency in whole frames (added to latency_ms)
+  double latency_ms = 0;          // the cameras' true latency: exposure to delivery
+  bool stamp_exposure = true;     // timestamps "exposure" (as a driver) or "arrival" (none given)
   std::optional<double> noise_sigma;  // overrides the profile's pixel noise
   std::optional<double> blur_sigma;   // overrides the profile's blur
   std::string face_image;         // empty: tests/data/astronaut-head.png next to the sources

@@ -25,6 +25,7 @@ struct CameraRequest {
   int width = 640;
   int height = 480;
   double fps = 30;
+  std::optional<double> latency_s;  // configured; nullopt: unknown
 };
 
 struct BackoffPolicy {
@@ -44,17 +45,20 @@ class OpenCvCamera {
   // The newest frame with a sequence above `after`, waiting up to `timeout_s` for one.
   std::optional<Frame> newerThan(std::uint64_t after, double timeout_s);
   CameraState state() const;
+  // Exposure-to-arrival delay (OpenCV gives no exposure stamp); nullopt: the configured one.
+  void setLatencyS(std::optional<double> latency_s) { latency_.set(latency_s); }
 
  private:
   void run(std::stop_token stop);
   bool open();
   void failed(const std::string& why);
-  void publish(cv::Mat image, double timestamp);
+  void publish(cv::Mat image, double arrival_s);
 
   CameraRequest request_;
   SourceKind kind_;
   const Clock& clock_;
   BackoffPolicy backoff_;
+  CameraLatency latency_;
   cv::VideoCapture capture_;  // only the reader thread touches it
 
   mutable std::mutex mutex_;

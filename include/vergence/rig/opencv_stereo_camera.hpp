@@ -18,6 +18,7 @@ class OpenCvStereoCamera final : public StereoCamera {
   StereoCameraStatus status() const override;
   int width() const override { return width_; }
   int height() const override { return height_; }
+  void setLatencyS(int eye, std::optional<double> latency_s) override;
 
  private:
   const Clock& clock_;

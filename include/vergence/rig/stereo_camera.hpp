@@ -1,4 +1,5 @@
 // The camera pair as the loop sees it: real (OpenCV V4L2, URL, file) or simulated, the same way.
+// Each frame says when it was exposed, how sure that is, and where the stamp came from.
 #pragma once
 
 #include <cstdint>
@@ -7,12 +8,21 @@
 
 #include <opencv2/core.hpp>
 
+#include "vergence/rig/camera_timing.hpp"
+
 namespace vergence::rig {
 
 struct Frame {
   cv::Mat image;            // BGR, 8 bit; never written after it is published
-  double timestamp_s = 0;   // capture (exposure) time on the rig's clock
+  // Best estimate of the exposure time on the rig's clock: the source's own stamp (or the
+  // arrival when it gives none) minus the camera's latency beyond that stamp.
+  double timestamp_s = 0;
   std::uint64_t sequence = 0;
+  double arrival_s = 0;     // when the frame reached us, rig clock
+  TimestampSource timestamp_source = TimestampSource::Arrival;
+  // How far `timestamp_s` may be from the real exposure: small for an exact or driver stamp
+  // with a known latency, large when the latency is unknown.
+  double timing_uncertainty_s = 0;
 };
 
 struct StereoFrame {
@@ -28,6 +38,13 @@ struct CameraState {
   std::uint64_t frames = 0;
   std::uint64_t dropped = 0;  // frames overwritten before anyone took them
   int reopen_attempts = 0;
+  // Timing: where the newest frame's stamp came from, the latency applied beyond it and
+  // where that latency comes from, and the newest frame's timing uncertainty.
+  TimestampSource timestamp_source = TimestampSource::Arrival;
+  std::string timestamp_detail;  // e.g. "X-Timestamp on our wall clock", "offset learnt from arrivals"
+  std::optional<double> latency_s;  // nullopt: unknown
+  LatencyOrigin latency_origin = LatencyOrigin::Unknown;
+  double timing_uncertainty_s = 0;
 };
 
 struct StereoCameraStatus {
@@ -45,6 +62,11 @@ class StereoCamera {
   virtual StereoCameraStatus status() const = 0;
   virtual int width() const = 0;
   virtual int height() const = 0;
+  // Sets one camera's latency at run time (eye 0 left, 1 right): the delay between exposure
+  // and the source's own stamp, or for a source without stamps between exposure and arrival.
+  // Frames stamped from then on use it. nullopt forgets it: the configured latency applies
+  // again (cameras.latency_ms), or none. Any thread may call it.
+  virtual void setLatencyS(int eye, std::optional<double> latency_s) = 0;
 };
 
 }  // namespace vergence::rig

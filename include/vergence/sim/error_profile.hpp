@@ -20,6 +20,7 @@ struct ErrorProfile {
   double noise_sigma = 0;                      // grey levels, Gaussian per pixel and channel
   double blur_sigma = 0;                       // pixels, Gaussian
   int latency_frames = 0;                      // frames between exposure and delivery
+  double latency_ms = 0;                       // and this on top
 
   // From sim.profile, sim.seed and the overrides; throws std::invalid_argument naming
   // sim.profile for an unknown name.

@@ -1,9 +1,13 @@
 // The simulated camera pair: renders both eyes from the world as it is at each exposure time
-// (physical joint angles, target position), adds the sensor's blur and noise and the
-// configured latency. Real time: a thread paces frames at the configured fps on the rig's
-// clock. Stepped: each next() advances the simulated clock by 1/fps and renders at once.
+// (physical joint angles, target position), adds the sensor's blur and noise and delivers each
+// frame its true latency later. Frames are stamped as a driver would (the exposure time) or,
+// like a camera that gives no time, with their arrival only; either way the loop is told only
+// the configured latency (cameras.latency_ms), never the truth. Real time: a thread paces
+// frames at the configured fps on the rig's clock. Stepped: each next() advances the simulated
+// clock by 1/fps and renders at once.
 #pragma once
 
+#include <array>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -15,6 +19,7 @@
 #include <thread>
 
 #include "vergence/geometry/head_kinematics.hpp"
+#include "vergence/rig/camera_timing.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/stereo_camera.hpp"
 #include "vergence/sim/scene_renderer.hpp"
@@ -32,8 +37,11 @@ struct SimulatedCameraSettings {
   double fps = 30;
   double blur_sigma = 0;
   double noise_sigma = 0;
-  int latency_frames = 0;  // the delivered image was exposed this many frames earlier
-  unsigned seed = 1;       // noise
+  double latency_s = 0;         // truth: a frame is delivered this long after its exposure
+  bool stamp_exposure = true;   // false: frames carry their arrival time only
+  unsigned seed = 1;            // noise
+  // What the head is told (cameras.latency_ms), per eye; it may be wrong or missing.
+  std::array<std::optional<double>, 2> configured_latency_s{};
 };
 
 class SimulatedStereoCamera final : public rig::StereoCamera {
@@ -51,13 +59,23 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
   rig::StereoCameraStatus status() const override;
   int width() const override;
   int height() const override;
+  void setLatencyS(int eye, std::optional<double> latency_s) override;
 
   // Both eyes exposed at `time_s` with sensor effects, outside any pacing or latency: for
-  // tests and benchmarks. `render_index` picks the noise.
+  // tests and benchmarks. `render_index` picks the noise. Stamped exactly (Simulated).
   rig::StereoFrame renderAt(double time_s, std::uint64_t render_index) const;
 
  private:
-  rig::StereoFrame produce(double time_s);
+  struct InFlight {
+    rig::StereoFrame frame;
+    double exposure_s = 0;
+    double delivery_s = 0;
+  };
+
+  void expose(double time_s);
+  // The newest in-flight frame due by `now_s`, stamped as delivered; older due ones are dropped.
+  std::optional<rig::StereoFrame> deliverDue(double now_s);
+  void stamp(rig::Frame& frame, int eye, double exposure_s, double arrival_s) const;
   void publish(rig::StereoFrame frame);
   void run(const std::stop_token& stop);
 
@@ -67,8 +85,10 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
   WorldAt world_;
   const rig::Clock& clock_;
   rig::SimulatedClock* stepped_clock_;
+  std::array<rig::CameraLatency, 2> latency_;
 
-  std::deque<rig::StereoFrame> in_flight_;  // latency: exposed, not yet delivered
+  // Touched by the producing side only (the thread in real time, next() when stepped).
+  std::deque<InFlight> in_flight_;  // exposed, not yet delivered, oldest first
   std::uint64_t renders_ = 0;
   std::uint64_t delivered_ = 0;
 
