@@ -2,6 +2,7 @@
 // A stream client holds one pool thread; it waits on the hub and skips to the newest frame,
 // so a slow client only loses frames itself and never holds up the loop or the others.
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,7 @@ constexpr double kPollS = 0.5;            // how often a waiting stream notices 
 
 struct StreamSession {
   ClientLimiter::Lease lease;
+  const rig::Clock* clock = nullptr;
   StreamRequest request;
   std::uint64_t last_sequence = 0;
   Clock::time_point next_due{};
@@ -36,6 +38,12 @@ void waitUntil(Clock::time_point due, const hub::FrameHub& hub) {
   while (!hub.closed() && Clock::now() < due) {
     std::this_thread::sleep_for(std::min<Clock::duration>(due - Clock::now(), std::chrono::milliseconds(100)));
   }
+}
+
+// mjpg-streamer's X-Timestamp: wall-clock seconds of the view's own exposure (a stereo view:
+// the left eye's), so a reader on this machine or an NTP-synchronised one can use it as is.
+double wallTimestamp(const hub::HubFrame& frame, hub::View view, const rig::Clock& clock) {
+  return frame.timestampS(view) + rig::wallClockOffsetS(clock);
 }
 
 // One part per call; false ends the stream (shutdown or the client went away).
@@ -52,7 +60,7 @@ bool writeNextPart(StreamSession& session, const hub::FrameHub& hub, httplib::Da
   const hub::SharedJpeg jpeg = frame->jpeg(session.request.options);
   if (!jpeg) return true;
   session.buffer.clear();
-  mjpeg::appendPart(session.buffer, *jpeg, frame->timestampS());
+  mjpeg::appendPart(session.buffer, *jpeg, wallTimestamp(*frame, session.request.options.view, *session.clock));
   if (!sink.write(session.buffer.data(), session.buffer.size())) return false;
   if (session.request.max_fps > 0) {
     const auto interval = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / session.request.max_fps));
@@ -91,6 +99,7 @@ void serveStream(const httplib::Request& req, httplib::Response& res, Services& 
   }
   if (!frameOr503(services, view, res)) return;
   session->request = *request;
+  session->clock = &services.rig.clock();
   res.set_header("Cache-Control", "no-cache, no-store, must-revalidate");
   res.set_header("Pragma", "no-cache");
   const hub::FrameHub& hub = services.hub;
@@ -112,7 +121,9 @@ void serveSnapshot(const httplib::Request& req, httplib::Response& res, Services
     return;
   }
   res.set_header("Cache-Control", "no-cache, no-store, must-revalidate");
-  res.set_header("X-Timestamp", std::to_string(frame->timestampS()));
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "%.6f", wallTimestamp(*frame, request->options.view, services.rig.clock()));
+  res.set_header("X-Timestamp", stamp);
   res.set_content(reinterpret_cast<const char*>(jpeg->data()), jpeg->size(), "image/jpeg");
 }
 

@@ -12,6 +12,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "api/api_fixture.hpp"
+#include "vergence/rig/clock.hpp"
 
 namespace vergence::testing {
 namespace {
@@ -47,6 +48,28 @@ void expectFrames(const MjpegRead& read, std::size_t parts, cv::Size size) {
 TEST_F(StreamApi, EachEyeStreamsDecodableFramesOfTheCameraSize) {
   expectFrames(readMjpeg(port(), "/stream/left.mjpg", 3), 3, {320, 240});
   expectFrames(readMjpeg(port(), "/stream/right.mjpg", 3), 3, {320, 240});
+}
+
+// mjpg-streamer's convention: X-Timestamp is Unix time in seconds, of the view's own eye's
+// exposure, so a reader elsewhere can compare it with its own clock (a monotonic stamp would
+// be uptime).
+TEST_F(StreamApi, PartsAndSnapshotsAreStampedWithTheExposureInWallClockSeconds) {
+  for (const std::string path : {"/stream/left.mjpg", "/stream/right.mjpg", "/stream/stereo.mjpg"}) {
+    const MjpegRead read = readMjpeg(port(), path, 2);
+    ASSERT_EQ(read.parts.size(), 2u) << path << read.error;
+    const double now = rig::wallClockNowS();
+    for (const MjpegPart& part : read.parts) {
+      ASSERT_TRUE(part.timestamp) << path;
+      EXPECT_LE(*part.timestamp, now) << path << ": exposed before it was read";
+      EXPECT_GT(*part.timestamp, now - 600) << path << ": not wall-clock seconds";
+    }
+  }
+  const JsonReply snapshot = request(port(), "GET", "/snapshot/right.jpg");
+  ASSERT_EQ(snapshot.status, 200);
+  const auto stamp = snapshot.headers.find("X-Timestamp");
+  ASSERT_NE(stamp, snapshot.headers.end());
+  EXPECT_NEAR(std::stod(stamp->second), rig::wallClockNowS(), 600);
+  EXPECT_NE(stamp->second.find('.'), std::string::npos) << "microseconds, as mjpg-streamer sends them";
 }
 
 TEST_F(StreamApi, TheStatusSaysWhereEachCamerasTimestampsComeFrom) {

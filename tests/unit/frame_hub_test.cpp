@@ -38,9 +38,20 @@ TEST(FrameHub, NewestWinsWithGrowingSequence) {
   const auto latest = hub.latest();
   ASSERT_NE(latest, nullptr);
   EXPECT_EQ(latest->sequence(), 2u);
-  EXPECT_DOUBLE_EQ(latest->timestampS(), 2.0);
+  EXPECT_DOUBLE_EQ(latest->timestampS(View::Left), 2.0);
   EXPECT_EQ(hub.waitNewer(1, 0.01)->sequence(), 2u);
   EXPECT_EQ(hub.waitNewer(2, 0.01), nullptr);
+}
+
+TEST(FrameHub, EachViewCarriesItsOwnEyesExposureAndStereoTheLefts) {
+  FrameHub hub;
+  rig::StereoFrame frame = makeFrame(64, 48, 3.0);
+  frame.right.timestamp_s = 3.02;
+  hub.publish(frame, {});
+  const auto latest = hub.latest();
+  EXPECT_DOUBLE_EQ(latest->timestampS(View::Left), 3.0);
+  EXPECT_DOUBLE_EQ(latest->timestampS(View::Right), 3.02);
+  EXPECT_DOUBLE_EQ(latest->timestampS(View::Stereo), 3.0);
 }
 
 TEST(FrameHub, WaiterWakesOnPublish) {

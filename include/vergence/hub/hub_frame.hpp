@@ -25,7 +25,10 @@ class HubFrame {
   std::uint64_t sequence() const { return sequence_; }
   const rig::StereoFrame& frame() const { return frame_; }
   const loop::Annotations& annotations() const { return annotations_; }
-  double timestampS() const { return frame_.left.timestamp_s; }
+  // The exposure time of the view's own eye on the rig's clock; a stereo view carries the left's.
+  double timestampS(View view) const {
+    return view == View::Right ? frame_.right.timestamp_s : frame_.left.timestamp_s;
+  }
 
   // The JPEG for these options; the first caller encodes, concurrent callers wait for it.
   // Null when the asked eye has no image.

@@ -34,4 +34,11 @@ class SimulatedClock final : public Clock {
   std::atomic<double> now_{0.0};
 };
 
+// Wall-clock seconds (Unix time) minus this clock's time, sampled now: add it to a time on the
+// rig's clock to get the wall-clock time mjpg-streamer's X-Timestamp speaks.
+double wallClockOffsetS(const Clock& clock);
+double wallClockNowS();
+// This machine's CLOCK_MONOTONIC minus the rig's clock (0 for SteadyClock on Linux).
+double monotonicClockOffsetS(const Clock& clock);
+
 }  // namespace vergence::rig
