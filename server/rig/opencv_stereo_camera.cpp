@@ -1,4 +1,4 @@
-// Two OpenCV cameras paired by arrival.
+// Two real cameras paired by arrival.
 #include "vergence/rig/opencv_stereo_camera.hpp"
 
 #include <cmath>
@@ -7,9 +7,9 @@ namespace vergence::rig {
 
 OpenCvStereoCamera::OpenCvStereoCamera(const CamerasConfig& config, const Clock& clock, BackoffPolicy backoff)
     : clock_(clock), width_(config.width), height_(config.height) {
-  left_ = std::make_unique<OpenCvCamera>(
+  left_ = makeCameraSource(
       CameraRequest{config.left, config.width, config.height, config.fps, configuredLatencyS(config, 0)}, clock, backoff);
-  right_ = std::make_unique<OpenCvCamera>(
+  right_ = makeCameraSource(
       CameraRequest{config.right, config.width, config.height, config.fps, configuredLatencyS(config, 1)}, clock, backoff);
 }
 

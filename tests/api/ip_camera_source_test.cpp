@@ -1,5 +1,5 @@
-// Real cameras as IP cameras: a second server reads the first one's MJPEG streams through
-// OpenCV (the contract's http:// source), with simulated servos as a dry run.
+// Real cameras as IP cameras: a second server reads the first one's MJPEG streams part by part
+// (the contract's http:// source), with simulated servos as a dry run.
 #include <gtest/gtest.h>
 
 #include "api/api_fixture.hpp"
@@ -30,6 +30,12 @@ TEST(IpCameraSource, AServerWatchesAnotherServersStreamsAsItsCameras) {
   ASSERT_TRUE(seen) << status.raw;
   EXPECT_EQ(status.body["cameras"]["left"]["source"], config.cameras.left);
   EXPECT_FALSE(status.body["cameras"]["simulated"].get<bool>());
+  // The first server stamps its parts with their exposure; the viewer uses the stamps.
+  for (const char* eye : {"left", "right"}) {
+    EXPECT_EQ(status.body["cameras"][eye]["timestamp_source"], "part_header") << eye;
+    EXPECT_EQ(status.body["cameras"][eye]["timestamp_detail"].get<std::string>().rfind("X-Timestamp on ", 0), 0u)
+        << status.body["cameras"][eye]["timestamp_detail"];
+  }
   // Real cameras with simulated servos: the commands go nowhere, and the status says so.
   EXPECT_TRUE(status.body["servo_controller"]["dry_run"].get<bool>());
   // The viewer has no simulation to offer.

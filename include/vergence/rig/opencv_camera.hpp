@@ -1,5 +1,5 @@
-// One real camera through OpenCV: a V4L2 device (index or path), an IP camera URL (MJPEG over
-// HTTP, RTSP) or a video file (looped). Read on its own thread that keeps only the newest
+// One real camera through OpenCV: a V4L2 device (index or path), a stream URL (rtsp://,
+// https://) or a video file (looped). Read on its own thread that keeps only the newest
 // frame, so a slow consumer never builds up latency; a source that fails is reported and
 // reopened with backoff.
 #pragma once
@@ -13,6 +13,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/stereo_camera.hpp"
 
@@ -20,33 +21,20 @@ namespace vergence::rig {
 
 enum class SourceKind { DeviceIndex, DevicePath, Url, File };
 
-struct CameraRequest {
-  std::string source;
-  int width = 640;
-  int height = 480;
-  double fps = 30;
-  std::optional<double> latency_s;  // configured; nullopt: unknown
-};
-
-struct BackoffPolicy {
-  double initial_s = 0.25;
-  double max_s = 5.0;
-};
-
 SourceKind classifySource(const std::string& source);
 
-class OpenCvCamera {
+class OpenCvCamera final : public CameraSource {
  public:
   OpenCvCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff = {});
-  ~OpenCvCamera();
+  ~OpenCvCamera() override;
   OpenCvCamera(const OpenCvCamera&) = delete;
   OpenCvCamera& operator=(const OpenCvCamera&) = delete;
 
   // The newest frame with a sequence above `after`, waiting up to `timeout_s` for one.
-  std::optional<Frame> newerThan(std::uint64_t after, double timeout_s);
-  CameraState state() const;
+  std::optional<Frame> newerThan(std::uint64_t after, double timeout_s) override;
+  CameraState state() const override;
   // Exposure-to-arrival delay (OpenCV gives no exposure stamp); nullopt: the configured one.
-  void setLatencyS(std::optional<double> latency_s) { latency_.set(latency_s); }
+  void setLatencyS(std::optional<double> latency_s) override { latency_.set(latency_s); }
 
  private:
   void run(std::stop_token stop);

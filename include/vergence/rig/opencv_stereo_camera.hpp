@@ -1,11 +1,12 @@
-// Two OpenCV cameras as one stereo pair: a pair is handed out once both eyes have a frame
-// newer than the last pair, and the skew between their capture times is reported.
+// Two real cameras (OpenCV or MJPEG over HTTP, see makeCameraSource) as one stereo pair: a pair
+// is handed out once both eyes have a frame newer than the last pair, and the skew between their
+// capture times is reported.
 #pragma once
 
 #include <memory>
 
 #include "vergence/config/config.hpp"
-#include "vergence/rig/opencv_camera.hpp"
+#include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/stereo_camera.hpp"
 
 namespace vergence::rig {
@@ -23,7 +24,7 @@ class OpenCvStereoCamera final : public StereoCamera {
  private:
   const Clock& clock_;
   int width_, height_;
-  std::unique_ptr<OpenCvCamera> left_, right_;
+  std::unique_ptr<CameraSource> left_, right_;
   std::uint64_t last_left_ = 0, last_right_ = 0;
   mutable std::mutex mutex_;
   double last_skew_s_ = 0;

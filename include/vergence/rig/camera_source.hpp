@@ -1,0 +1,43 @@
+// One camera of the pair as the stereo pairing sees it: a reader on its own thread that keeps
+// only the newest frame, reports its state and is told the camera's latency. OpenCV reads
+// devices, rtsp:// and files; MJPEG over http:// is read part by part, its stamps kept.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "vergence/rig/clock.hpp"
+#include "vergence/rig/stereo_camera.hpp"
+
+namespace vergence::rig {
+
+struct CameraRequest {
+  std::string source;
+  int width = 640;
+  int height = 480;
+  double fps = 30;
+  std::optional<double> latency_s;  // configured; nullopt: unknown
+};
+
+struct BackoffPolicy {
+  double initial_s = 0.25;
+  double max_s = 5.0;
+};
+
+class CameraSource {
+ public:
+  virtual ~CameraSource() = default;
+  // The newest frame with a sequence above `after`, waiting up to `timeout_s` for one.
+  virtual std::optional<Frame> newerThan(std::uint64_t after, double timeout_s) = 0;
+  virtual CameraState state() const = 0;
+  // The camera's latency beyond its frames' own stamps (see StereoCamera::setLatencyS).
+  virtual void setLatencyS(std::optional<double> latency_s) = 0;
+};
+
+// The reader for `request.source`: MjpegHttpCamera for http:// URLs, OpenCvCamera otherwise.
+std::unique_ptr<CameraSource> makeCameraSource(const CameraRequest& request, const Clock& clock,
+                                               BackoffPolicy backoff = {});
+
+}  // namespace vergence::rig

@@ -1,0 +1,18 @@
+// Which reader a real camera source gets.
+#include "vergence/rig/camera_source.hpp"
+
+#include "vergence/rig/mjpeg_http_camera.hpp"
+#include "vergence/rig/opencv_camera.hpp"
+
+namespace vergence::rig {
+
+std::unique_ptr<CameraSource> makeCameraSource(const CameraRequest& request, const Clock& clock,
+                                               BackoffPolicy backoff) {
+  // http:// MJPEG is read part by part to keep each part's X-Timestamp; OpenCV's FFmpeg reader
+  // would hide it and buffer frames. Everything else (devices, rtsp, https, files) is OpenCV's.
+  if (parseHttpUrl(request.source))
+    return std::make_unique<MjpegHttpCamera>(request, clock, backoff);
+  return std::make_unique<OpenCvCamera>(request, clock, backoff);
+}
+
+}  // namespace vergence::rig
