@@ -23,6 +23,11 @@ x-vergence: &vergence
     - no-new-privileges:true
   cap_drop:
     - ALL
+  # The container binds 0.0.0.0 inside, so the server needs an access token. By default it makes
+  # one at the first start in its state folder (config: http.token_file "token" under state.dir)
+  # and shows it once in `docker compose logs`; VERGENCE_TOKEN in docker/.env chooses it instead.
+  environment:
+    VERGENCE_TOKEN: ${VERGENCE_TOKEN:-}
 
 services:
   vergence-sim:

@@ -19,6 +19,17 @@ const KEYS = {
 };
 const PLOT_WINDOW_S = 60;
 
+// The access token (http.token): asked for once when the server answers 401, kept in this
+// browser's localStorage, sent as a Bearer header on every request, and as ?token= on the
+// stream, snapshot and event URLs when viewing is protected (an <img> sends no headers).
+const TOKEN_KEY = 'vergence-token';
+const PROTECTED_KEY = 'vergence-protect-viewing';
+const auth = {
+  token: localStorage.getItem(TOKEN_KEY) || '',
+  viewingProtected: localStorage.getItem(PROTECTED_KEY) === '1',
+  asking: null,  // the pending question, shared by every request that met a 401 meanwhile
+};
+
 const state = {
   config: null,
   status: null,
@@ -31,22 +42,90 @@ const state = {
   simDragging: false,
 };
 
+function authHeaders() {
+  return auth.token ? { Authorization: `Bearer ${auth.token}` } : {};
+}
+
+// A stream, snapshot or event URL with the token, when viewing needs it.
+function withToken(url) {
+  if (!auth.viewingProtected || !auth.token) return url;
+  return `${url}${url.includes('?') ? '&' : '?'}token=${encodeURIComponent(auth.token)}`;
+}
+
+function setViewingProtected(on) {
+  if (auth.viewingProtected === on) return;
+  auth.viewingProtected = on;
+  localStorage.setItem(PROTECTED_KEY, on ? '1' : '0');
+}
+
+// Shows the token panel; resolves true once a token was entered, false when dismissed.
+function askForToken(reason) {
+  const text = reason === 'wrong'
+    ? 'The server refused that token: it is wrong. Enter the right one.'
+    : 'This head needs its access token for that. It is in the server\'s token file or configuration (a generated one was printed once in the server\'s log).';
+  $('token-message').textContent = text;
+  $('token-message').className = reason === 'wrong' ? 'token-message wrong' : 'token-message';
+  say(reason === 'wrong' ? 'wrong token: the server refused it' : 'the server needs its access token');
+  if (!auth.asking) {
+    $('token-panel').classList.remove('hidden');
+    $('token-input').value = '';
+    $('token-input').focus();
+    auth.asking = new Promise((resolve) => {
+      const done = (ok) => {
+        $('token-panel').classList.add('hidden');
+        $('token-form').onsubmit = null;
+        $('token-cancel').onclick = null;
+        auth.asking = null;
+        resolve(ok);
+      };
+      $('token-form').onsubmit = (ev) => {
+        ev.preventDefault();
+        const token = $('token-input').value.trim();
+        if (!token) return;
+        auth.token = token;
+        localStorage.setItem(TOKEN_KEY, token);
+        done(true);
+      };
+      $('token-cancel').onclick = () => done(false);
+    });
+  }
+  return auth.asking;
+}
+
 async function api(method, path, body) {
-  const init = { method, headers: {} };
-  if (body !== undefined) {
-    init.headers['Content-Type'] = 'application/json';
-    init.body = JSON.stringify(body);
+  // Until the request passes or the user gives up: a 401 asks for the token, a 403 "wrong
+  // token" says so and asks again (bounded, so a server that refuses everything ends it).
+  for (let attempt = 0; ; ++attempt) {
+    const init = { method, headers: authHeaders() };
+    if (body !== undefined) {
+      init.headers['Content-Type'] = 'application/json';
+      init.body = JSON.stringify(body);
+    }
+    const res = await fetch(path, init);
+    const text = await res.text();
+    let data = null;
+    try { data = text ? JSON.parse(text) : null; } catch (e) { data = null; }
+    const tokenProblem = res.status === 401 || (res.status === 403 && data && data.error === 'wrong token');
+    if (tokenProblem && method === 'GET') setViewingProtected(true);
+    if (tokenProblem && attempt < 5) {
+      if (res.status === 403) {
+        auth.token = '';
+        localStorage.removeItem(TOKEN_KEY);
+      }
+      if (await askForToken(res.status === 403 ? 'wrong' : 'needed')) {
+        if (auth.viewingProtected) { connectEvents(); loadViews(); }
+        continue;
+      }
+    }
+    if (!res.ok) {
+      let message = data && data.detail ? data.detail : `${method} ${path}: ${res.status}`;
+      if (tokenProblem) message = res.status === 403 ? 'wrong token: the server refused it' : 'no access token given';
+      const err = new Error(message);
+      err.status = res.status;
+      throw err;
+    }
+    return data;
   }
-  const res = await fetch(path, init);
-  const text = await res.text();
-  let data = null;
-  try { data = text ? JSON.parse(text) : null; } catch (e) { data = null; }
-  if (!res.ok) {
-    const err = new Error(data && data.detail ? data.detail : `${method} ${path}: ${res.status}`);
-    err.status = res.status;
-    throw err;
-  }
-  return data;
 }
 
 function say(text) {
@@ -379,20 +458,26 @@ function setConnected(up) {
 function loadViews() {
   const bust = Date.now();
   for (const eye of ['left', 'right']) {
-    $(`view-${eye}`).src = `/stream/${eye}.mjpg?overlay=1&quality=75&t=${bust}`;
+    $(`view-${eye}`).src = withToken(`/stream/${eye}.mjpg?overlay=1&quality=75&t=${bust}`);
   }
+}
+
+async function loadConfig() {
+  state.config = await api('GET', '/api/config');
+  setViewingProtected(!!(state.config.http && state.config.http.protect_viewing));
+  updateStepLabel();
 }
 
 function connectEvents() {
   if (state.events) state.events.close();
-  const es = new EventSource('/api/events');
+  const es = new EventSource(withToken('/api/events'));
   state.events = es;
   es.addEventListener('open', async () => {
     const wasDown = !state.connected;
     setConnected(true);
     if (wasDown) {
       // A restarted server may have a new configuration; the old streams died with it.
-      try { state.config = await api('GET', '/api/config'); updateStepLabel(); } catch (e) { /* next status will do */ }
+      try { await loadConfig(); } catch (e) { /* next status will do */ }
       loadViews();
       if (!state.sim) pollSim();
     }
@@ -401,8 +486,15 @@ function connectEvents() {
   es.addEventListener('status', (ev) => applyStatus(JSON.parse(ev.data)));
   es.addEventListener('error', () => {
     setConnected(false);
-    // CLOSED means the browser gave up (e.g. a 503); start a fresh one after a pause.
-    if (es.readyState === EventSource.CLOSED) setTimeout(connectEvents, 2000);
+    // CLOSED means the browser gave up (a 503, or a 401 when viewing needs the token): find out
+    // which with a plain request (it asks for the token when that is it), then start afresh.
+    if (es.readyState === EventSource.CLOSED && state.events === es) {
+      setTimeout(async () => {
+        if (state.events !== es) return;
+        try { await loadConfig(); } catch (e) { /* the server is away; try again */ }
+        if (state.events === es) connectEvents();
+      }, 2000);
+    }
   });
 }
 

@@ -96,7 +96,7 @@ function expRender(e) {
   expRenderTable(s);
   if (e.trials.length !== experiments.trialsShown) {
     experiments.trialsShown = e.trials.length;
-    $('exp-plot').src = `${e.figures.figure_4_2}?n=${e.trials.length}`;
+    $('exp-plot').src = withToken(`${e.figures.figure_4_2}?n=${e.trials.length}`);
     $('exp-plot').classList.remove('hidden');
   }
   $('exp-message').textContent = '';

@@ -13,11 +13,15 @@ namespace {
 using nlohmann::json;
 
 // Everything a PATCH may not touch: the document with the run-time keys taken out.
+// A patched document may hold anything where an object was (`"rig": 5`): only objects are
+// pruned, anything else stays and shows as a difference.
 json fixedPart(json document) {
+  if (!document.is_object()) return document;
   document.erase("control");
   document.erase("detector");
-  document["rig"].erase("baseline_mm");
-  document["cameras"].erase("hfov_deg");
+  for (const auto& [section, key] : {std::pair{"rig", "baseline_mm"}, std::pair{"cameras", "hfov_deg"}}) {
+    if (const auto it = document.find(section); it != document.end() && it->is_object()) it->erase(key);
+  }
   return document;
 }
 
@@ -51,6 +55,19 @@ void handlePatch(const httplib::Request& req, httplib::Response& res, Services& 
   const json before = configToJson(current);
   json merged = before;
   merged.merge_patch(*body);
+  const auto refuseFixed = [&res](const std::string& key) {
+    sendError(res, 400, "bad value",
+              key + " cannot change at run time (only rig.baseline_mm, cameras.hfov_deg, control.*, detector.*)");
+  };
+  // Compared as written first: the echo hides the token as "(set)", so a patch of http.token
+  // would otherwise parse to the same echo and pass unnoticed.
+  if (const std::string key = firstDifference(fixedPart(before), fixedPart(merged)); !key.empty()) {
+    refuseFixed(key);
+    return;
+  }
+  // http is unchanged (just checked); it is parsed from the running configuration, not from
+  // the echo, whose "(set)" is no token.
+  merged.erase("http");
   Config next;
   try {
     next = configFromJson(merged);
@@ -58,10 +75,10 @@ void handlePatch(const httplib::Request& req, httplib::Response& res, Services& 
     sendError(res, 400, "bad value", e.what());
     return;
   }
+  next.http = current.http;
   const json after = configToJson(next);
   if (const std::string key = firstDifference(fixedPart(before), fixedPart(after)); !key.empty()) {
-    sendError(res, 400, "bad value",
-              key + " cannot change at run time (only rig.baseline_mm, cameras.hfov_deg, control.*, detector.*)");
+    refuseFixed(key);
     return;
   }
   if (!answerCommand(services.loop.setRuntimeParameters(runtimeParametersOf(next)), res)) return;

@@ -199,7 +199,8 @@ void registerExperimentRoutes(Router& router, Services& services) {
         }
         res.set_header("Cache-Control", "no-cache");
         res.set_content(*svg, "image/svg+xml");
-      });
+      },
+      RouteOptions().tokenInQuery());  // shown in an <img>, which sends no Authorization
 }
 
 }  // namespace vergence::api

@@ -66,8 +66,9 @@ class GuardedServer final : public httplib::Server {
                           static_cast<int>(write_timeout_sec_ * 1000 + write_timeout_usec_ / 1000));
       for (std::size_t left = keep_alive_max_count_; left > 0 && waitForRequest(sock, stream); --left) {
         bool connection_closed = false;
+        takeCloseAfterAnswer();  // nothing left over from an earlier connection on this thread
         ok = process_request(stream, left == 1, connection_closed, nullptr);
-        if (!ok || connection_closed) break;
+        if (takeCloseAfterAnswer() || !ok || connection_closed) break;
       }
     } catch (...) {
       reportFailure(&counters_, "http connection", currentExceptionText());
@@ -87,7 +88,9 @@ class GuardedServer final : public httplib::Server {
 HttpServer::HttpServer(Services& services, const HttpConfig& http)
     : http_(http),
       server_(std::make_unique<GuardedServer>(services.requests, static_cast<std::size_t>(http.max_queued_connections))),
-      router_(*server_, &services.requests) {
+      router_(*server_, &services.requests),
+      access_(std::make_unique<AccessGuard>(http, router_, services.requests, AccessGuard::machineName(),
+                                            services.web_root)) {
   configure(services);
 }
 
@@ -132,6 +135,7 @@ void HttpServer::configure(Services& services) {
         if (!res.body.empty() || res.content_length_ > 0) return httplib::Server::HandlerResponse::Unhandled;
         // httplib calls this outside its own exception guard: nothing may escape from here.
         try {
+          if (res.status == 413) closeConnectionAfterAnswer();  // the rest of the body is unread
           const std::string detail = res.status == 404   ? "no route for " + req.method + " " + req.path
                                      : res.status == 413 ? "the body is over " + std::to_string(kMaxBodyBytes) + " bytes"
                                                          : errorName(res.status);
@@ -159,6 +163,17 @@ void HttpServer::configure(Services& services) {
           res.status = 500;
         }
       });
+  // The access rules run before routing (and before the body is read), inside httplib's guard.
+  server_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    // A request without Content-Length or Transfer-Encoding has no body (RFC 9112 6.3), as
+    // `curl -X POST` sends it; httplib would instead read a POST's body to the end of the
+    // connection and answer 400. It reads the length from the headers after this hook, and the
+    // request is its own, not const (the hook only sees it so).
+    if (!req.has_header("Content-Length") && !req.has_header("Transfer-Encoding")) {
+      const_cast<httplib::Request&>(req).set_header("Content-Length", "0");
+    }
+    return access_->check(req, res);
+  });
   registerControlRoutes(router_, services);
   registerConfigRoutes(router_, services);
   registerHealthRoutes(router_, services);

@@ -20,9 +20,26 @@ std::string lower(const char* method) {
   return name;
 }
 
+// Who may call the route (the access rules of CONTRACT.md), in the operation itself.
+json withAccess(json op, const Route& route) {
+  op["x-access"] = accessName(route.access);
+  if (route.access == Access::Open) return op;
+  // A change needs the token whenever one is set; viewing only with http.protect_viewing.
+  op["security"] = route.access == Access::Change ? json::array({{{"bearer", json::array()}}})
+                                                  : json::array({json::object(), {{"bearer", json::array()}}});
+  if (route.token_in_query) op["security"].push_back({{"query_token", json::array()}});
+  doc::withError(op, 401, "the access token is needed and was not given");
+  doc::withError(op, 403, "wrong token, a foreign Origin (changes) or an unknown Host");
+  if (route.access == Access::Change) {
+    doc::withError(op, 415, "a body that is not application/json");
+    doc::withError(op, 429, "too many changes (Retry-After says when to try again)");
+  }
+  return op;
+}
+
 json document(const std::vector<Route>& routes) {
   json paths = json::object();
-  for (const Route& route : routes) paths[route.path][lower(methodName(route.method))] = route.operation;
+  for (const Route& route : routes) paths[route.path][lower(methodName(route.method))] = withAccess(route.operation, route);
   for (auto& [path, item] : paths.items()) {
     for (auto& [method, op] : item.items()) {
       std::string id = method + path;
@@ -40,7 +57,10 @@ json document(const std::vector<Route>& routes) {
           {"components",
            {{"schemas",
              {{"Error", doc::objectSchema({{"error", {{"type", "string"}}}, {"detail", {{"type", "string"}}}},
-                                          {"error", "detail"})}}}}}};
+                                          {"error", "detail"})}}},
+            {"securitySchemes",
+             {{"bearer", {{"type", "http"}, {"scheme", "bearer"}, {"description", "http.token"}}},
+              {"query_token", {{"type", "apiKey"}, {"in", "query"}, {"name", "token"}}}}}}}};
 }
 
 }  // namespace

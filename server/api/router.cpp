@@ -70,17 +70,18 @@ Access Router::defaultAccess(const std::string& method) {
 
 void Router::add(Method method, const std::string& path, nlohmann::json operation,
                  httplib::Server::Handler handler, RouteOptions options) {
-  if (method != Method::Get && (options.access != Access::View || options.token_in_query)) {
+  if (method != Method::Get && (options.access != Access::View || options.token_in_query || options.login_page)) {
     // A change cannot be registered as open, nor take its token from a URL (URLs end up in logs).
     throw std::logic_error(std::string(methodName(method)) + " " + path + ": only GET routes may choose their access");
   }
   const Access access = method == Method::Get ? options.access : Access::Change;
   std::string pattern = options.pattern.empty() ? patternFromPath(path) : options.pattern;
   const std::string context = std::string(methodName(method)) + " " + path;
-  registerOn(server_, method, pattern, guardHandler(context, std::move(handler), counters_));
+  httplib::Server::Handler guarded = guardHandler(context, std::move(handler), counters_);
+  registerOn(server_, method, pattern, guarded);
   std::regex regex(pattern);
   routes_.push_back({method, path, std::move(pattern), std::move(operation), access, options.token_in_query,
-                     std::move(regex)});
+                     options.login_page, std::move(regex), std::move(guarded)});
 }
 
 const Route* Router::match(const std::string& method, const std::string& path) const {

@@ -12,6 +12,8 @@
 namespace vergence::api {
 namespace {
 
+thread_local bool t_close_after_answer = false;
+
 int pollFor(int fd, short events, int timeout_ms) {
   pollfd p{fd, events, 0};
   int n;
@@ -93,6 +95,14 @@ ssize_t SocketStream::write(const char* ptr, std::size_t size) {
     n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
   } while (n < 0 && errno == EINTR);
   return n;
+}
+
+void closeConnectionAfterAnswer() { t_close_after_answer = true; }
+
+bool takeCloseAfterAnswer() {
+  const bool wanted = t_close_after_answer;
+  t_close_after_answer = false;
+  return wanted;
 }
 
 void SocketStream::get_remote_ip_and_port(std::string& ip, int& port) const { addressOf(fd_, true, ip, port); }

@@ -55,7 +55,7 @@ void registerStaticRoutes(Router& router, Services& services) {
              [&](const httplib::Request& req, httplib::Response& res) {
                serveWebFile(res, services.web_root, req.matches[1]);
              },
-             RouteOptions().withPattern(R"(/([A-Za-z0-9_-]+\.(?:html|js|css|svg|png|ico)))").tokenInQuery());
+             RouteOptions().withPattern(R"(/([A-Za-z0-9_-]+\.(?:html|js|css|svg|png|ico)))").tokenInQuery().loginPage());
 }
 
 }  // namespace vergence::api

@@ -194,7 +194,7 @@ void registerStreamRoutes(Router& router, Services& services) {
   withStreamParameters(root_op);
   router.add(Method::Get, "/", root_op,
              [&](const httplib::Request& req, httplib::Response& res) { serveRoot(req, res, services); },
-             with_query_token);
+             RouteOptions().tokenInQuery().loginPage());
 }
 
 }  // namespace vergence::api

@@ -4,11 +4,13 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <regex>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
 #include "json_reader.hpp"
+#include "vergence/config/access_token.hpp"
 
 namespace vergence {
 
@@ -29,6 +31,56 @@ const std::vector<std::string> kProfiles{"ideal", "seed-like"};
 const std::vector<std::string> kSimTimestamps{"exposure", "arrival"};
 const std::vector<std::string> kModes{"gradual", "geometric", "manual"};
 
+// scheme://host[:port], nothing after: how a browser writes an Origin header. The scheme may be
+// left out (host[:port]: either of http and https).
+const std::regex kOriginPattern(R"(^([A-Za-z][A-Za-z0-9+.-]*://)?(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9._-]+)(:[0-9]{1,5})?/?$)");
+// A host name or address; a port after it is allowed and ignored (a Host is matched by name).
+const std::regex kHostNamePattern(R"(^(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*\.?)(:[0-9]{1,5})?$)");
+
+std::vector<std::string> readStrings(JsonReader& r, const std::string& key, const std::regex& pattern,
+                                     const std::string& what) {
+  std::vector<std::string> out;
+  const json* list = r.array(key);
+  if (list == nullptr) return out;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const json& item = (*list)[i];
+    if (!item.is_string() || !std::regex_match(item.get<std::string>(), pattern)) {
+      r.fail(key, "element " + std::to_string(i) + " (" + config_detail::show(item) + ") is not " + what);
+    }
+    out.push_back(item.get<std::string>());
+  }
+  return out;
+}
+
+void readAccess(JsonReader& r, HttpConfig& http) {
+  if (r.has("token")) {
+    // The value is a secret: refusals say what is wrong with it, never what it is.
+    const json& value = r.raw("token");
+    if (!value.is_string()) r.fail("token", "must be a string");
+    http.token = value.get<std::string>();
+    if (http.token == kRedacted) {
+      r.fail("token", "\"(set)\" is how the effective configuration hides a token, not a token; give the real one");
+    }
+    if (!http.token.empty() && !isValidToken(http.token)) {
+      r.fail("token", "must be visible ASCII characters without spaces");
+    }
+  }
+  r.string("token_file", http.token_file, true);
+  if (!http.token.empty() && !http.token_file.empty()) {
+    r.fail("token_file", "give http.token or http.token_file, not both");
+  }
+  r.boolean("generate_token", http.generate_token);
+  if (http.generate_token && http.token_file.empty()) {
+    r.fail("generate_token", "needs http.token_file: where the generated token is kept");
+  }
+  r.boolean("protect_viewing", http.protect_viewing);
+  http.allowed_hosts = readStrings(r, "allowed_hosts", kHostNamePattern, "a host name");
+  http.allowed_origins = readStrings(r, "allowed_origins", kOriginPattern, "an origin [scheme://]host[:port]");
+  http.cors_origins = readStrings(r, "cors_origins", kOriginPattern, "an origin [scheme://]host[:port]");
+  r.number("rate_limit_per_s", http.rate_limit_per_s, 0, 1e6);
+  r.number("rate_limit_burst", http.rate_limit_burst, 1, 1e6);
+}
+
 void readHttp(JsonReader r, HttpConfig& http) {
   r.string("bind", http.bind);
   r.integer("port", http.port, 0, 65535);
@@ -36,6 +88,7 @@ void readHttp(JsonReader r, HttpConfig& http) {
   r.string("web_root", http.web_root, true);
   r.integer("max_queued_connections", http.max_queued_connections, 0, 100000);
   r.integer("idle_timeout_s", http.idle_timeout_s, 1, 3600);
+  readAccess(r, http);
   r.finish();
 }
 
@@ -317,7 +370,16 @@ json configToJson(const Config& c) {
       {"http", {{"bind", c.http.bind}, {"port", c.http.port},
                 {"max_stream_clients", c.http.max_stream_clients}, {"web_root", c.http.web_root},
                 {"max_queued_connections", c.http.max_queued_connections},
-                {"idle_timeout_s", c.http.idle_timeout_s}}},
+                {"idle_timeout_s", c.http.idle_timeout_s},
+                {"token", c.http.token.empty() ? "" : kRedacted},
+                {"token_file", c.http.token_file},
+                {"generate_token", c.http.generate_token},
+                {"protect_viewing", c.http.protect_viewing},
+                {"allowed_hosts", c.http.allowed_hosts},
+                {"allowed_origins", c.http.allowed_origins},
+                {"cors_origins", c.http.cors_origins},
+                {"rate_limit_per_s", c.http.rate_limit_per_s},
+                {"rate_limit_burst", c.http.rate_limit_burst}}},
       {"cameras", cameras},
       {"servos", {{"device", c.servos.device},
                   {"model", kModels[static_cast<int>(c.servos.model)]},

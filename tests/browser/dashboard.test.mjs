@@ -29,10 +29,10 @@ async function eventually(what, fn, attempts = 150, everyMs = 100) {
   throw new Error(`never happened: ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})`);
 }
 
-function startServer(fixedPort = 0) {
-  const config = path.join(work, 'config.json');
+function startServer(fixedPort = 0, http = {}, name = 'config.json') {
+  const config = path.join(work, name);
   writeFileSync(config, JSON.stringify({
-    http: { bind: '127.0.0.1', port: 0 },
+    http: { bind: '127.0.0.1', port: 0, ...http },
     cameras: { left: 'sim', right: 'sim', width: 640, height: 480, fps: 30, hfov_deg: 75.0 },
     servos: { device: 'sim', on_exit: 'neutral' },
     control: { mode: 'geometric' },
@@ -57,6 +57,79 @@ async function stopServer(server) {
   const exited = new Promise((resolve) => server.child.on('exit', resolve));
   server.child.kill('SIGTERM');
   await exited;
+}
+
+const TOKEN = 'br0wser-test-token';
+const panelShown = (page) => page.$eval('#token-panel', (el) => !el.classList.contains('hidden'));
+
+// A server with a token: viewing is open, the first change makes the page ask for the token,
+// a wrong one is said to be wrong, the right one is kept for the next visit.
+async function tokenPrompt(context) {
+  const server = startServer(0, { token: TOKEN }, 'token.json');
+  try {
+    const base = `http://127.0.0.1:${await server.port}`;
+    const status = async () => (await (await fetch(base + '/api/status')).json());
+    const page = await context.newPage();
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(base + '/');
+    await eventually('connected to the token server', async () => (await page.textContent('#connection')) === 'connected');
+    assert.equal(await panelShown(page), false, 'no question before a change');
+    await page.waitForFunction(() => document.querySelectorAll('#modes button').length >= 3);
+    await page.click('#modes button[data-mode="manual"]');
+    await eventually('the page asks for the token', () => panelShown(page));
+    assert.notEqual((await status()).mode, 'manual', 'nothing changed without the token');
+    await page.fill('#token-input', 'not-the-token');
+    await page.click('#token-save');
+    await eventually('the page says the token is wrong', async () =>
+      (await panelShown(page)) && /wrong/.test(await page.textContent('#token-message')));
+    await page.fill('#token-input', TOKEN);
+    await page.click('#token-save');
+    await eventually('the change went through with the token', async () => (await status()).mode === 'manual');
+    await eventually('the question is gone', async () => !(await panelShown(page)));
+    // Kept in the browser: after a reload a jog goes through without a question.
+    await page.reload();
+    await eventually('connected again', async () => (await page.textContent('#connection')) === 'connected');
+    await eventually('the jog buttons are enabled', () => page.$eval('#joint-pan button[data-dir="fwd"]', (b) => !b.disabled));
+    await page.keyboard.press('r');  // recenter: nothing from the automatic mode still under way
+    await eventually('recentred with the kept token', async () => (await status()).servos.pan.position_qus === 5984, 300);
+    const before = (await status()).servos.pan.position_qus;
+    await page.click('#joint-pan button[data-dir="fwd"]');
+    await eventually('the jog moved pan', async () => (await status()).servos.pan.position_qus === before + 16);
+    assert.equal(await panelShown(page), false, 'the kept token was used, no second question');
+    assert.deepEqual(errors, [], 'no JavaScript errors on the token page');
+    await page.close();
+  } finally {
+    await stopServer(server);
+  }
+}
+
+// With protect_viewing the dashboard itself needs the token: the server's token page asks for
+// it, says when it is wrong, and the dashboard then streams with ?token= on its URLs.
+async function protectedViewing(context) {
+  const server = startServer(0, { token: TOKEN, protect_viewing: true }, 'protected.json');
+  try {
+    const base = `http://127.0.0.1:${await server.port}`;
+    assert.equal((await fetch(base + '/api/status')).status, 401);
+    const page = await context.newPage();
+    const response = await page.goto(base + '/');
+    assert.equal(response.status(), 401, 'the dashboard is not served without the token');
+    await page.fill('#token-input', 'still-not-it');
+    await Promise.all([page.waitForNavigation(), page.click('#token-save')]);
+    await eventually('the token page says the token is wrong', async () => /wrong/.test(await page.textContent('#token-why')));
+    await page.fill('#token-input', TOKEN);
+    await Promise.all([page.waitForNavigation(), page.click('#token-save')]);
+    await eventually('the dashboard connects', async () => (await page.textContent('#connection').catch(() => '')) === 'connected');
+    assert.ok(!page.url().includes('token='), `the token is taken out of the address (${page.url()})`);
+    for (const eye of ['left', 'right']) {
+      await eventually(`the protected ${eye} view has a frame`, () =>
+        page.$eval(`#view-${eye}`, (img) => img.complete && img.naturalWidth === 640));
+    }
+    await eventually('the status shows', async () => Number(await page.textContent('#frame')) > 0);
+    await page.close();
+  } finally {
+    await stopServer(server);
+  }
 }
 
 async function main() {
@@ -175,7 +248,10 @@ async function main() {
       (await page.$eval('#view-left', (img) => img.naturalWidth === 640)) &&
       !(await page.locator('#view-left').screenshot()).equals(leftShot));
     assert.ok(frameAfter > 0);
-    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel, experiments');
+    await stopServer(server);
+    await tokenPrompt(context);
+    await protectedViewing(context);
+    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel, experiments, token prompt, protected viewing');
   } finally {
     await context.close();
     rmSync(profile, { recursive: true, force: true });

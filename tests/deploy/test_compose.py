@@ -134,5 +134,22 @@ class ComposeTest(unittest.TestCase):
             interpolate("${NOT_SET_ANYWHERE}")
 
 
+class ComposeTokenTest(unittest.TestCase):
+    """The container binds 0.0.0.0, which the server allows only with an access token."""
+
+    def testTheTokenComesFromTheEnvironmentOrIsGeneratedNeverWrittenHere(self):
+        for name, service in loadCompose()["services"].items():
+            environment = service.get("environment", {})
+            self.assertIn("VERGENCE_TOKEN", environment, name)
+            self.assertEqual(interpolate(environment["VERGENCE_TOKEN"]), "", name)
+            self.assertEqual(interpolate(environment["VERGENCE_TOKEN"], {"VERGENCE_TOKEN": "x"}), "x", name)
+        for config_name in ("container.json", "container-sim.json"):
+            http = loadConfig(config_name)["http"]
+            self.assertNotIn("token", http, config_name)
+            self.assertEqual(http.get("token_file"), "token", config_name)
+            self.assertTrue(http.get("generate_token"), config_name)
+            self.assertEqual(loadConfig(config_name)["state"]["dir"], "/var/lib/vergence", config_name)
+
+
 if __name__ == "__main__":
     unittest.main()

@@ -100,13 +100,26 @@ def sigtermBlocked(pid):
 
 
 def reroot(config, stage):
-    """The container config with its image paths moved under the staged root."""
+    """The container config with its image paths moved under the staged root, and its state
+    folder (a volume in the container: the generated token lives there) beside the root, since
+    the image itself stays read-only."""
     config = copy.deepcopy(config)
     for section, key in (("http", "web_root"), ("sim", "face_image")):
         value = config.get(section, {}).get(key, "")
         if value.startswith("/"):
             config[section][key] = stage + value
+    config.setdefault("state", {})["dir"] = stateFolder(stage)
     return config
+
+
+def stateFolder(stage):
+    return os.path.join(os.path.dirname(stage), "state")
+
+
+def stateToken(stage):
+    """The access token the server generated at its first start (config http.token_file)."""
+    with open(os.path.join(stateFolder(stage), "token")) as f:
+        return f.readline().strip()
 
 
 def httpGet(port, path, timeout=5):
@@ -124,10 +137,12 @@ def httpAnswer(port, path, timeout=2):
         return None
 
 
-def httpPost(port, path, document, timeout=5):
+def httpPost(port, path, document, timeout=5, token=None):
+    headers = {"Content-Type": "application/json"}
+    if token:
+        headers["Authorization"] = f"Bearer {token}"
     request = urllib.request.Request(f"http://127.0.0.1:{port}{path}", method="POST",
-                                     data=json.dumps(document).encode(),
-                                     headers={"Content-Type": "application/json"})
+                                     data=json.dumps(document).encode(), headers=headers)
     try:
         with urllib.request.urlopen(request, timeout=timeout) as response:
             return response.status, response.read()
@@ -452,7 +467,10 @@ class StagedHardwareConfigTest(StagedFixture):
         start = json.loads(body)
         self.assertEqual(start["mode"], "manual")  # container.json starts a real head in manual
         neutral = self.loadConfig(PREFIX + "/share/vergence/config/container.json")["servos"]["joints"]["pan"]
+        # The container binds 0.0.0.0, so its configs have a token generated at the first start.
         status, body = httpPost(port, "/api/jog", {"joint": "pan", "delta_deg": 5})
+        self.assertEqual(status, 401, body)
+        status, body = httpPost(port, "/api/jog", {"joint": "pan", "delta_deg": 5}, token=stateToken(self.stage))
         self.assertEqual(status, 200, body)
         expected = neutral["neutral_qus"] + neutral["direction"] * 5 * neutral["qus_per_degree"]
         deadline = time.monotonic() + START_TIMEOUT_S

@@ -147,3 +147,33 @@ TEST(Config, UnreadableAndMalformedFilesAreRefused) {
   std::ofstream(path) << "{ \"http\": ";
   EXPECT_THROW(loadConfigFile(path), ConfigError);
 }
+
+// The access keys (CONTRACT.md "Access"): loaded, echoed with the token hidden, and refused
+// naming the key without ever quoting a token.
+TEST(Config, AccessKeysLoadAndTheTokenIsEchoedHidden) {
+  const Config c = configFromJson(json::parse(R"({"http": {"token": "s3cret-t0ken", "protect_viewing": true,
+      "allowed_hosts": ["head.example", "cam.example:8080"], "allowed_origins": ["https://proxy.example", "tool.example:9000"],
+      "cors_origins": ["http://app.example:3000"], "rate_limit_per_s": 50, "rate_limit_burst": 10}})"));
+  EXPECT_EQ(c.http.token, "s3cret-t0ken");
+  EXPECT_TRUE(c.http.protect_viewing);
+  EXPECT_EQ(c.http.allowed_origins.size(), 2u);
+  const json echo = configToJson(c);
+  EXPECT_EQ(echo["http"]["token"], "(set)");
+  EXPECT_EQ(echo.dump().find("s3cret-t0ken"), std::string::npos);
+  EXPECT_EQ(echo["http"]["rate_limit_per_s"], 50.0);
+  EXPECT_EQ(configToJson(configFromJson(json::object()))["http"]["token"], "");
+}
+
+TEST(Config, AccessKeysAreRefusedByNameNeverQuotingTheToken) {
+  const std::string spaced = refusal(json::parse(R"({"http": {"token": "two words"}})"));
+  EXPECT_EQ(spaced.rfind("http.token: ", 0), 0u) << spaced;
+  EXPECT_EQ(spaced.find("two words"), std::string::npos) << spaced;
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"token": 42}})")).rfind("http.token: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"j({"http": {"token": "(set)"}})j")).rfind("http.token: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"token": "a", "token_file": "f"}})")).rfind("http.token_file: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"generate_token": true}})")).rfind("http.generate_token: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"allowed_hosts": ["a b"]}})")).rfind("http.allowed_hosts: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"allowed_origins": ["http://a/b"]}})")).rfind("http.allowed_origins: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"cors_origins": [3]}})")).rfind("http.cors_origins: ", 0), 0u);
+  EXPECT_EQ(refusal(json::parse(R"({"http": {"rate_limit_per_s": -1}})")).rfind("http.rate_limit_per_s: ", 0), 0u);
+}

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <thread>
 
+#include "vergence/api/access_guard.hpp"
 #include "vergence/api/http_thread_pool.hpp"
 #include "vergence/api/router.hpp"
 #include "vergence/api/services.hpp"
@@ -45,6 +46,7 @@ class HttpServer {
   HttpConfig http_;
   std::unique_ptr<httplib::Server> server_;
   Router router_;
+  std::unique_ptr<AccessGuard> access_;  // reads router_'s routes as each request comes
   mutable std::mutex pool_mutex_;
   HttpThreadPool* pool_ = nullptr;  // made and deleted by httplib's listen loop
   std::atomic<bool> listen_returned_{false};

@@ -28,6 +28,7 @@ struct RouteOptions {
   std::string pattern;            // empty: made from the path, each {name} one path segment part
   Access access = Access::View;   // GET routes only: Open or View; other methods are always Change
   bool token_in_query = false;    // GET only: ?token= accepted too (players and <img> send no headers)
+  bool login_page = false;        // GET only: a browser without the token gets the token page
 
   RouteOptions& withPattern(std::string regex) {
     pattern = std::move(regex);
@@ -41,6 +42,10 @@ struct RouteOptions {
     token_in_query = true;
     return *this;
   }
+  RouteOptions& loginPage() {
+    login_page = true;
+    return *this;
+  }
 };
 
 struct Route {
@@ -50,7 +55,9 @@ struct Route {
   nlohmann::json operation;  // OpenAPI operation object (summary, parameters, responses, ...)
   Access access = Access::View;
   bool token_in_query = false;
+  bool login_page = false;
   std::regex regex;
+  httplib::Server::Handler handler;  // as registered, guarded (the fuzz targets call it directly)
 };
 
 class Router {

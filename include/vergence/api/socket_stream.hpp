@@ -33,4 +33,11 @@ class SocketStream final : public httplib::Stream {
   std::size_t size_ = 0;
 };
 
+// For code that answers a request before its body was read (an early refusal): asks the
+// connection loop on this thread to close the connection once the answer is written, so that
+// the unread body is never taken for the next request.
+void closeConnectionAfterAnswer();
+// True (once) when the request just processed on this thread asked for it.
+bool takeCloseAfterAnswer();
+
 }  // namespace vergence::api

@@ -22,6 +22,16 @@ struct HttpConfig {
   std::string web_root;         // empty: the installed or source web/ folder
   int max_queued_connections = 64;  // waiting for a busy worker pool; beyond: 503 at once
   int idle_timeout_s = 5;       // a connection silent this long (keep-alive, slow read) is closed
+  // Access (CONTRACT.md "Access"). The token is a secret: echoed as "(set)", never logged.
+  std::string token;            // empty: no token (only a loopback bind may run without one)
+  std::string token_file;       // its first line is the token; VERGENCE_TOKEN overrides both
+  bool generate_token = false;  // token_file missing at start: made (random, 0600), shown once
+  bool protect_viewing = false; // every GET but /api/health needs the token too
+  std::vector<std::string> allowed_hosts;    // DNS names a Host may carry besides ours
+  std::vector<std::string> allowed_origins;  // origins besides our own that may change things
+  std::vector<std::string> cors_origins;     // origins that get CORS headers (and may change)
+  double rate_limit_per_s = 200;   // changes per second per client address; 0: no limit
+  double rate_limit_burst = 400;   // changes at once before the rate applies
 };
 
 // Pinhole calibration of one camera; replaces the FoV model when present.

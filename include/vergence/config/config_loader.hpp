@@ -16,10 +16,14 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What configToJson shows instead of a secret (http.token) that is set.
+inline constexpr const char* kRedacted = "(set)";
+
 // Throws ConfigError naming the key.
 Config loadConfigFile(const std::string& path);
 Config configFromJson(const nlohmann::json& document);
-// The effective configuration, every key with its value (for --check-config and the API).
+// The effective configuration, every key with its value (for --check-config and the API),
+// secrets replaced by kRedacted.
 nlohmann::json configToJson(const Config& config);
 // Cross-checks that need more than one key (sim cameras with a real Maestro, ...).
 void validateConfig(const Config& config);
