@@ -71,7 +71,8 @@ JsonReply request(int port, const std::string& method, const std::string& path, 
 namespace {
 
 // Parses whole parts off the front of `buffer`; false on a framing error (named in `read`).
-bool takeParts(std::string& buffer, MjpegRead& read, std::size_t wanted) {
+bool takeParts(std::string& buffer, MjpegRead& read, std::size_t wanted,
+               const std::function<void(const MjpegPart&)>& on_part) {
   const std::string boundary = "--vergenceframe\r\n";
   while (read.parts.size() < wanted) {
     if (buffer.size() < boundary.size()) return true;
@@ -102,13 +103,15 @@ bool takeParts(std::string& buffer, MjpegRead& read, std::size_t wanted) {
     }
     buffer.erase(0, body_start + part.content_length + 2);
     read.parts.push_back(std::move(part));
+    if (on_part) on_part(read.parts.back());
   }
   return true;
 }
 
 }  // namespace
 
-MjpegRead readMjpeg(int port, const std::string& path, std::size_t parts) {
+MjpegRead readMjpeg(int port, const std::string& path, std::size_t parts,
+                    const std::function<void(const MjpegPart&)>& on_part) {
   httplib::Client client("127.0.0.1", port);
   client.set_read_timeout(10, 0);
   MjpegRead read;
@@ -124,7 +127,7 @@ MjpegRead readMjpeg(int port, const std::string& path, std::size_t parts) {
         if (read.head.size() < 64) read.head.append(data, std::min<std::size_t>(length, 64 - read.head.size()));
         buffer.append(data, length);
         if (read.status != 200) return true;
-        return takeParts(buffer, read, parts) && read.parts.size() < parts;
+        return takeParts(buffer, read, parts, on_part) && read.parts.size() < parts;
       });
   if (result && read.status == 0) read.status = result->status;
   if (read.status != 200) read.head = buffer;

@@ -2,6 +2,7 @@
 // small clients the API tests need: JSON requests and an MJPEG part reader.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -59,8 +60,10 @@ struct MjpegRead {
   std::string error;         // framing problem, empty when the parts parsed cleanly
 };
 
-// Reads `parts` whole parts from a stream URL path, then hangs up.
-MjpegRead readMjpeg(int port, const std::string& path, std::size_t parts);
+// Reads `parts` whole parts from a stream URL path, then hangs up; `on_part` sees each part
+// as it completes (on the reading thread).
+MjpegRead readMjpeg(int port, const std::string& path, std::size_t parts,
+                    const std::function<void(const MjpegPart&)>& on_part = {});
 
 cv::Mat decodeJpeg(const std::string& bytes);
 

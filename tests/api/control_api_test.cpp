@@ -1,5 +1,7 @@
 // Status, mode, jog, recenter, look and fixate over loopback, and every error path they have.
+#include <chrono>
 #include <cmath>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -145,22 +147,43 @@ TEST_F(ControlApi, LookIsAConflictInAnAutomaticModeAndChecksItsBody) {
   EXPECT_EQ(request(port(), "POST", "/api/look", json{{"eye", "left"}, {"pixel", {{"x", 1}, {"y", 1}}}, {"depth_mm", -4}}).status, 400);
 }
 
-TEST_F(ControlApi, FixateAnswersWithStatusOrAReason) {
+TEST_F(ControlApi, FixateIsAConflictOutsideGeometricModeAndFixatesInIt) {
+  setMode("manual");
+  JsonReply reply = request(port(), "POST", "/api/fixate");
+  EXPECT_EQ(reply.status, 409);
+  EXPECT_NE(reply.body["detail"].get<std::string>().find("manual"), std::string::npos) << reply.raw;
+  // On command only, so that the fixation counted below is this request's and no other.
+  ASSERT_EQ(request(port(), "PATCH", "/api/config", json{{"control", {{"geometric_trigger", "on_command"}}}}).status, 200);
   setMode("geometric");
-  const JsonReply reply = request(port(), "POST", "/api/fixate");
-  if (reply.status == 200) {
-    EXPECT_TRUE(reply.body.contains("frame"));
-  } else {
-    EXPECT_TRUE(reply.status == 409 || reply.status == 503) << reply.raw;
-    EXPECT_TRUE(reply.body["detail"].is_string());
-  }
+  ASSERT_TRUE(waitForStatus(port(), [](const json& s) { return !s["faces"]["left"].is_null() && !s["faces"]["right"].is_null(); }))
+      << "the face ahead is in view of both eyes";
+  const auto before = request(port(), "GET", "/api/status").body["fixations"].get<std::uint64_t>();
+  reply = request(port(), "POST", "/api/fixate");
+  EXPECT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["mode"], "geometric");
+  EXPECT_TRUE(waitForStatus(port(), [&](const json& s) { return s["fixations"].get<std::uint64_t>() > before; }));
+  ASSERT_EQ(request(port(), "PATCH", "/api/config", json{{"control", {{"geometric_trigger", "continuous"}}}}).status, 200);
 }
 
-TEST_F(ControlApi, DepthHistoryIsAList) {
-  const JsonReply reply = request(port(), "GET", "/api/depth");
-  ASSERT_EQ(reply.status, 200);
-  ASSERT_TRUE(reply.body["samples"].is_array());
-  for (const json& sample : reply.body["samples"]) EXPECT_TRUE(sample["depth_mm"].is_number());
+TEST_F(ControlApi, DepthHistoryHoldsTheReadingsOfTheFaceAhead) {
+  setMode("geometric");
+  ASSERT_TRUE(waitForStatus(port(), [](const json& s) { return s["converged"].get<bool>(); }, 400));
+  json samples;
+  for (int i = 0; i < 100 && samples.empty(); ++i) {
+    samples = request(port(), "GET", "/api/depth").body["samples"];
+    if (samples.empty()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_FALSE(samples.empty()) << "a converged head has depth readings";
+  double previous_time = -1;
+  for (const json& sample : samples) {
+    ASSERT_TRUE(sample["depth_mm"].is_number()) << sample;
+    EXPECT_GT(sample["depth_mm"].get<double>(), 0) << sample;
+    EXPECT_GE(sample["time_s"].get<double>(), previous_time) << "oldest first";
+    previous_time = sample["time_s"].get<double>();
+  }
+  // The simulated face is 600 mm ahead (apiTestConfig): the newest reading says so.
+  const double truth = request(port(), "GET", "/api/sim").body["true_depth_mm"].get<double>();
+  EXPECT_NEAR(samples.back()["depth_mm"].get<double>(), truth, 0.05 * truth) << samples.back();
 }
 
 }  // namespace

@@ -1,7 +1,9 @@
 // Config, health, metrics, OpenAPI, the simulation endpoints and the generic error paths
 // (404, 405 with Allow, 413, 503) over loopback.
+#include "vergence/build_paths.hpp"
 #include <array>
 #include <atomic>
+#include <cmath>
 #include <set>
 #include <thread>
 
@@ -27,15 +29,25 @@ TEST_F(ServiceApi, ConfigIsTheEffectiveConfiguration) {
   EXPECT_TRUE(reply.body["control"]["mode"].is_string());
 }
 
-TEST_F(ServiceApi, ConfigPatchChangesRunTimeParameters) {
+// The loop applies a patch, not only the echo: a model baseline 6 % longer than the simulated
+// head's real 100 mm makes every triangulated depth about 6 % longer, and putting it back undoes it.
+TEST_F(ServiceApi, ConfigPatchChangesRunTimeParametersAndTheLoopAppliesThem) {
+  const double truth = request(port(), "GET", "/api/sim").body["true_depth_mm"].get<double>();
+  const auto depthRatio = [&](const json& s) { return s["depth_mm"].is_number() ? s["depth_mm"].get<double>() / truth : 0.0; };
+  ASSERT_TRUE(waitForStatus(port(), [&](const json& s) { return s["converged"].get<bool>() && std::abs(depthRatio(s) - 1) < 0.02; }, 400))
+      << "converged on the face at its true depth first";
   JsonReply reply = request(port(), "PATCH", "/api/config",
-                            json{{"control", {{"converge_tolerance_px", 3.5}}}, {"rig", {{"baseline_mm", 104.0}}}});
+                            json{{"control", {{"converge_tolerance_px", 3.5}}}, {"rig", {{"baseline_mm", 106.0}}}});
   ASSERT_EQ(reply.status, 200) << reply.raw;
   EXPECT_EQ(reply.body["control"]["converge_tolerance_px"], 3.5);
   reply = request(port(), "GET", "/api/config");
   EXPECT_EQ(reply.body["control"]["converge_tolerance_px"], 3.5);
-  EXPECT_EQ(reply.body["rig"]["baseline_mm"], 104.0);
-  EXPECT_EQ(request(port(), "PATCH", "/api/config", json{{"rig", {{"baseline_mm", 100.0}}}}).status, 200);
+  EXPECT_EQ(reply.body["rig"]["baseline_mm"], 106.0);
+  EXPECT_TRUE(waitForStatus(port(), [&](const json& s) { return depthRatio(s) > 1.03; }, 400))
+      << "the depth follows the patched baseline";
+  ASSERT_EQ(request(port(), "PATCH", "/api/config", json{{"rig", {{"baseline_mm", 100.0}}}, {"control", {{"converge_tolerance_px", 2.0}}}}).status, 200);
+  EXPECT_TRUE(waitForStatus(port(), [&](const json& s) { return std::abs(depthRatio(s) - 1) < 0.02; }, 400))
+      << "and back with it";
 }
 
 TEST_F(ServiceApi, ConfigPatchIsValidatedLikeTheFile) {
@@ -50,17 +62,49 @@ TEST_F(ServiceApi, ConfigPatchIsValidatedLikeTheFile) {
   EXPECT_NE(detailOf(reply).find("http.port"), std::string::npos) << detailOf(reply);
   EXPECT_EQ(request(port(), "PATCH", "/api/config", std::optional<std::string>("nope")).status, 400);
   EXPECT_EQ(request(port(), "GET", "/api/config").body["http"]["port"], 0);
+  // A section that is not an object where one belongs, or removed, is a 400 naming it (the
+  // check of the fixed keys once threw on these: a 500).
+  for (const json& patch : {json{{"rig", 5}}, json{{"cameras", nullptr}}, json{{"http", "open"}}, json{{"state", json::array()}}}) {
+    reply = request(port(), "PATCH", "/api/config", patch);
+    EXPECT_EQ(reply.status, 400) << patch << ": " << reply.raw;
+    EXPECT_NE(detailOf(reply).find(patch.begin().key()), std::string::npos) << patch << ": " << detailOf(reply);
+  }
 }
 
-TEST_F(ServiceApi, HealthIsOkOrDegradedWithReasons) {
-  ASSERT_TRUE(waitForStatus(port(), [](const json& s) { return s["loop_hz"].get<double>() > 0; }));
-  const JsonReply reply = request(port(), "GET", "/api/health");
+// A healthy simulated head is "ok" with no reasons. At 5 fps the loop check (under half the
+// camera rate is degraded) has ten times the margin a loaded machine needs.
+TEST(Health, AHealthyHeadIsOkWithNoReasons) {
+  Config config = apiTestConfig();
+  config.cameras.fps = 5;
+  auto app = startApp(config);
+  ASSERT_TRUE(waitForStatus(app->port(), [](const json& s) { return s["frame"].get<std::uint64_t>() >= 10; }, 400));
+  const JsonReply reply = request(app->port(), "GET", "/api/health");
   ASSERT_EQ(reply.status, 200) << reply.raw;
-  const std::string state = reply.body["state"];
-  EXPECT_TRUE(state == "ok" || state == "degraded") << reply.raw;
-  EXPECT_TRUE(reply.body["reasons"].is_array());
-  for (const char* check : {"cameras", "servos", "loop"}) EXPECT_TRUE(reply.body["checks"].contains(check));
+  EXPECT_EQ(reply.body["state"], "ok") << reply.raw;
+  EXPECT_EQ(reply.body["reasons"], json::array()) << reply.raw;
+  for (const char* check : {"cameras", "servos", "loop", "http"}) {
+    EXPECT_EQ(reply.body["checks"][check]["state"], "ok") << check << ": " << reply.raw;
+  }
+}
+
+// Real parts where one is missing: both cameras play the test video, the Maestro's port does
+// not exist. The head is degraded (it sees, it cannot move), with the port named.
+TEST(Health, AMaestroThatIsNotThereIsDegradedNamingIt) {
+  Config config = apiTestConfig();
+  config.cameras.left = config.cameras.right = std::string(VERGENCE_SOURCE_DIR) + "/tests/data/Megamind.avi";
+  config.cameras.fps = 5;
+  config.servos.device = "/dev/vergence-no-such-maestro";
+  auto app = startApp(config);
+  ASSERT_TRUE(waitForStatus(app->port(), [](const json& s) { return s["frame"].get<std::uint64_t>() >= 10; }, 400));
+  const JsonReply reply = request(app->port(), "GET", "/api/health");
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["state"], "degraded") << reply.raw;
+  ASSERT_EQ(reply.body["reasons"].size(), 1u) << reply.raw;
+  EXPECT_EQ(reply.body["reasons"][0].get<std::string>().rfind("servos (/dev/vergence-no-such-maestro): ", 0), 0u)
+      << reply.raw;
+  EXPECT_EQ(reply.body["checks"]["servos"]["state"], "degraded");
   EXPECT_EQ(reply.body["checks"]["cameras"]["state"], "ok");
+  EXPECT_EQ(reply.body["checks"]["loop"]["state"], "ok");
 }
 
 // The count of 200s in a metrics text (0 when there is none yet).

@@ -5,6 +5,9 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <atomic>
 #include <set>
 #include <thread>
 
@@ -12,6 +15,7 @@
 #include <opencv2/videoio.hpp>
 
 #include "api/api_fixture.hpp"
+#include "api/test_rigs.hpp"
 #include "vergence/rig/clock.hpp"
 
 namespace vergence::testing {
@@ -136,23 +140,52 @@ TEST_F(StreamApi, RootWithoutActionIsTheDashboard) {
   EXPECT_EQ(request(port(), "GET", "/style.css").headers.find("Content-Type")->second.rfind("text/css", 0), 0u);
 }
 
-TEST_F(StreamApi, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
-  const hub::HubStats before = app_->hub().stats();
-  std::vector<MjpegRead> reads(4);
+// Four clients on the same options, each frame let through only when all four have the one
+// before: they take the same eight frames, and each of those is encoded once for all of them.
+TEST(StreamSharing, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
+  const Config config = apiTestConfig();
+  auto rig = std::make_unique<GatedRig>(config);
+  GatedCameras& gate = rig->gate();
+  gate.release();  // the first frame, which startApp waits for
+  auto app = startApp(config, std::move(rig));
+  const auto eventually = [](const std::function<bool()>& condition) {
+    for (int i = 0; i < 400; ++i) {
+      if (condition()) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    }
+    return false;
+  };
+  constexpr std::size_t kClients = 4, kParts = 8;
+  const hub::HubStats before = app->hub().stats();
+  std::array<std::atomic<std::size_t>, kClients> received{};
+  std::vector<MjpegRead> reads(kClients);
   {
     std::vector<std::jthread> clients;
-    for (auto& read : reads) clients.emplace_back([&] { read = readMjpeg(port(), "/stream/right.mjpg?quality=61", 8); });
+    for (std::size_t i = 0; i < kClients; ++i) {
+      clients.emplace_back([&, i] {
+        reads[i] = readMjpeg(app->port(), "/stream/right.mjpg?quality=61", kParts, [&](const MjpegPart&) { ++received[i]; });
+      });
+    }
+    for (std::size_t part = 1; part < kParts; ++part) {
+      ASSERT_TRUE(eventually([&] {
+        return std::all_of(received.begin(), received.end(), [&](const auto& n) { return n.load() >= part; });
+      })) << "every client has part " << part;
+      const auto published = app->hub().stats().published;
+      gate.release();
+      ASSERT_TRUE(eventually([&] { return app->hub().stats().published > published; }));
+    }
   }
-  const hub::HubStats after = app_->hub().stats();
+  const hub::HubStats after = app->hub().stats();
   std::set<double> distinct_frames;
   for (const auto& read : reads) {
-    ASSERT_EQ(read.parts.size(), 8u) << read.error;
-    for (const auto& part : read.parts) distinct_frames.insert(*part.timestamp);
+    ASSERT_EQ(read.parts.size(), kParts) << read.error;
+    for (std::size_t k = 0; k < kParts; ++k) {
+      distinct_frames.insert(*read.parts[k].timestamp);
+      EXPECT_EQ(read.parts[k].timestamp, reads[0].parts[k].timestamp) << "all clients took the same frames";
+    }
   }
-  // Four clients took 32 parts between them, yet each frame was encoded once for these options
-  // (plus at most one per client for a frame its server side took after the client hung up).
-  EXPECT_LT(distinct_frames.size(), 32u);
-  EXPECT_LE(after.encodes - before.encodes, distinct_frames.size() + reads.size());
+  EXPECT_EQ(distinct_frames.size(), kParts);
+  EXPECT_EQ(after.encodes - before.encodes, kParts) << "one encoding per frame for the four clients";
 }
 
 // Frame numbers of the status events in an SSE text.

@@ -135,10 +135,19 @@ TEST(CaptureOpenCv, StereoPairReportsSkewAndWhichEyeIsDown) {
   config.left = kVideo;
   config.right = kVideo;
   config.fps = 60;
+  const double opened_at = clock.now();
   OpenCvStereoCamera pair(config, clock, {0.05, 0.2});
   std::optional<StereoFrame> frame;
   ASSERT_TRUE(eventually([&] { return (frame = pair.next(0.5)).has_value(); }));
-  EXPECT_LT(std::abs(frame->skewS()), 0.5);
+  // The skew reported is the pair's own, from capture times on the rig's clock. (How small it
+  // is depends on the machine's load: bench material, not a test.)
+  const double taken_at = clock.now();
+  for (const Frame* eye : {&frame->left, &frame->right}) {
+    EXPECT_GE(eye->timestamp_s, opened_at);
+    EXPECT_LE(eye->timestamp_s, taken_at);
+  }
+  EXPECT_EQ(frame->skewS(), frame->right.timestamp_s - frame->left.timestamp_s);
+  EXPECT_EQ(pair.status().last_skew_s, frame->skewS());
   auto next = pair.next(1.0);
   ASSERT_TRUE(next);
   EXPECT_GT(next->left.sequence, frame->left.sequence);
