@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -23,6 +25,9 @@ struct Frame {
   // How far `timestamp_s` may be from the real exposure: small for an exact or driver stamp
   // with a known latency, large when the latency is unknown.
   double timing_uncertainty_s = 0;
+  // The source's own JPEG bytes of `image` when it gave JPEG (MJPEG cameras, a replayed
+  // recording), so streams and recordings pass them on without encoding again; else null.
+  std::shared_ptr<const std::vector<std::uint8_t>> encoded;
 };
 
 struct StereoFrame {
