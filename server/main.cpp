@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vergence/app/application.hpp"
+#include "vergence/app/rig_factory.hpp"
 #include "vergence/config/access_token.hpp"
 #include "vergence/config/config_loader.hpp"
 #include "vergence/log/log.hpp"
@@ -115,6 +116,7 @@ int main(int argc, char** argv) {
     if (args->bind) config.http.bind = *args->bind;
     if (args->port) config.http.port = *args->port;
     vergence::validateConfig(config);
+    vergence::app::checkSources(config);
     token_origin = vergence::resolveAccessToken(config, std::getenv("VERGENCE_TOKEN"), !args->check_only);
     vergence::requireTokenForNonLoopback(config.http, args->insecure_no_auth);
   } catch (const vergence::ConfigError& e) {

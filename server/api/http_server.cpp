@@ -26,6 +26,7 @@ std::string errorName(int status) {
     case 405: return "method not allowed";
     case 413: return "body too large";
     case 414: return "uri too long";
+    case 507: return "insufficient storage";
     default: return "error " + std::to_string(status);
   }
 }
@@ -180,6 +181,7 @@ void HttpServer::configure(Services& services) {
   registerSimRoutes(router_, services);
   registerEventRoutes(router_, services);
   registerExperimentRoutes(router_, services);
+  registerRecordingRoutes(router_, services);
   registerStreamRoutes(router_, services);
   registerStaticRoutes(router_, services);
   registerOpenApiRoutes(router_);

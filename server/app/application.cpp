@@ -12,14 +12,30 @@ Application::Application(const Config& config) : Application(config, makeRig(con
 Application::Application(const Config& config, std::unique_ptr<rig::Rig> rig)
     : config_(config),
       rig_(std::move(rig)),
-      loop_(std::make_unique<loop::ControlLoop>(config_, *rig_, &hub_)),
+      recorder_(std::make_unique<record::Recorder>(config_.recordings, config_.recordingsDir(),
+                                                   rig_->cameras().width(), rig_->cameras().height())),
+      sinks_({&hub_, recorder_.get()}),
+      loop_(std::make_unique<loop::ControlLoop>(config_, *rig_, &sinks_)),
       shared_config_(config_),
       stream_clients_(config_.http.max_stream_clients),
       event_clients_(api::kMaxEventClients) {
   experiments_ = std::make_unique<experiment::ExperimentManager>(*loop_, *rig_, config_);
+  // The calibration in session.json: today the configuration's camera calibration. The
+  // calibration area replaces this source with the parameters it has fitted.
+  recorder_->setCalibrationSource([this]() -> nlohmann::json {
+    const Config config = shared_config_.get();
+    const auto camera = [](const std::optional<CameraCalibration>& c) -> nlohmann::json {
+      if (!c) return nullptr;
+      return {{"fx", c->fx}, {"fy", c->fy}, {"cx", c->cx}, {"cy", c->cy}, {"distortion", c->distortion}};
+    };
+    if (!config.cameras.left_calibration && !config.cameras.right_calibration) return nullptr;
+    return {{"source", "configuration"},
+            {"cameras", {{"left", camera(config.cameras.left_calibration)},
+                         {"right", camera(config.cameras.right_calibration)}}}};
+  });
   services_ = std::make_unique<api::Services>(api::Services{
       *loop_, hub_, *rig_, shared_config_, stream_clients_, event_clients_, requests_,
-      *experiments_, api::findWebRoot(config_.http.web_root)});
+      *experiments_, api::findWebRoot(config_.http.web_root), *recorder_});
   http_ = std::make_unique<api::HttpServer>(*services_, config_.http);
 }
 
@@ -43,6 +59,7 @@ void Application::stop() {
   http_->stop();
   experiments_->shutdown();  // it watches the loop: it ends before the loop does
   loop_->stop();
+  recorder_->stop("server stopped");
   applyOnExit();
 }
 

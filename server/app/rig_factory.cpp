@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "vergence/app/hardware_rig.hpp"
+#include "vergence/app/replay_rig.hpp"
 #include "vergence/sim/simulated_rig.hpp"
 
 namespace vergence::app {
@@ -12,7 +13,11 @@ std::unique_ptr<rig::Rig> makeRig(const Config& config) {
   // Simulated cameras render from the simulated servos, so they come as one rig; the loader
   // has already refused simulated cameras with a real Maestro.
   if (config.simulatedCameras()) return sim::makeSimulatedRig(config);
+  // A recording plays the cameras; the loader has already refused it with a real Maestro.
+  if (config.replayedCameras()) return std::make_unique<ReplayRig>(config);
   return std::make_unique<HardwareRig>(config);
 }
+
+void checkSources(const Config& config) { openReplayedRecording(config); }
 
 }  // namespace vergence::app

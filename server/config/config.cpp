@@ -1,6 +1,9 @@
 // Joint names and the seed's default servo set.
 #include "vergence/config/config.hpp"
 
+#include <cstring>
+#include <filesystem>
+
 namespace vergence {
 
 const char* jointName(Joint joint) {
@@ -18,6 +21,16 @@ std::optional<Joint> jointFromName(const std::string& name) {
     if (name == jointName(joint)) return joint;
   }
   return std::nullopt;
+}
+
+std::optional<std::string> replayFolder(const std::string& source) {
+  if (source.rfind(kReplayPrefix, 0) != 0) return std::nullopt;
+  return source.substr(std::strlen(kReplayPrefix));
+}
+
+std::string Config::recordingsDir() const {
+  if (!recordings.dir.empty()) return recordings.dir;
+  return (std::filesystem::path(state.dir) / "recordings").string();
 }
 
 ServosConfig defaultServos() {

@@ -274,6 +274,44 @@ void readSim(JsonReader r, SimConfig& s) {
   r.finish();
 }
 
+void readRecordings(JsonReader r, RecordingsConfig& c) {
+  r.string("dir", c.dir, true);
+  r.number("max_seconds", c.max_seconds, 0.01, 7 * 24 * 3600.0);
+  r.integer64("max_bytes", c.max_bytes, 64 * 1024, 1LL << 50);
+  r.integer64("max_total_bytes", c.max_total_bytes, 64 * 1024, 1LL << 50);
+  r.integer("jpeg_quality", c.jpeg_quality, 1, 100);
+  r.integer("queue_frames", c.queue_frames, 1, 10000);
+  r.boolean("replay_realtime", c.replay_realtime);
+  r.boolean("replay_loop", c.replay_loop);
+  if (c.max_bytes > c.max_total_bytes) {
+    r.fail(r.has("max_bytes") ? "max_bytes" : "max_total_bytes",
+           std::to_string(c.max_bytes) + " (max_bytes) is above max_total_bytes " +
+               std::to_string(c.max_total_bytes));
+  }
+  r.finish();
+}
+
+// Both eyes replay the same recording; it drives no real head.
+void validateReplay(const Config& config) {
+  const auto left = replayFolder(config.cameras.left);
+  const auto right = replayFolder(config.cameras.right);
+  if (!left && !right) return;
+  if (!left || !right) {
+    throw ConfigError(std::string("cameras.") + (left ? "right" : "left") +
+                      ": one replayed camera needs the other replayed too (both \"replay:DIR\")");
+  }
+  if (left->empty()) throw ConfigError("cameras.left: \"replay:\" needs a recording folder, replay:DIR");
+  if (*left != *right) {
+    throw ConfigError("cameras.right: \"" + config.cameras.right +
+                      "\" is another recording than cameras.left; both eyes replay one recording");
+  }
+  if (!config.simulatedServos()) {
+    throw ConfigError("servos.device: \"" + config.servos.device +
+                      "\" is a real Maestro, but a replayed recording drives no head; use servos.device "
+                      "\"sim\" (a dry run)");
+  }
+}
+
 }  // namespace
 
 Config configFromJson(const json& document) {
@@ -295,6 +333,7 @@ Config configFromJson(const json& document) {
     sr.string("dir", config.state.dir);
     sr.finish();
   }
+  if (const json* v = r.object("recordings")) readRecordings(JsonReader(*v, "recordings"), config.recordings);
   r.finish();
   validateConfig(config);
   return config;
@@ -312,6 +351,7 @@ void validateConfig(const Config& config) {
                       "\" is a real Maestro, but simulated cameras render from simulated servos; "
                       "use servos.device \"sim\" or real cameras");
   }
+  validateReplay(config);
 }
 
 Config loadConfigFile(const std::string& path) {
@@ -405,6 +445,13 @@ json configToJson(const Config& c) {
                     {"tracking", c.detector.tracking}}},
       {"sim", sim},
       {"state", {{"dir", c.state.dir}}},
+      {"recordings", {{"dir", c.recordings.dir}, {"max_seconds", c.recordings.max_seconds},
+                      {"max_bytes", c.recordings.max_bytes},
+                      {"max_total_bytes", c.recordings.max_total_bytes},
+                      {"jpeg_quality", c.recordings.jpeg_quality},
+                      {"queue_frames", c.recordings.queue_frames},
+                      {"replay_realtime", c.recordings.replay_realtime},
+                      {"replay_loop", c.recordings.replay_loop}}},
   };
 }
 

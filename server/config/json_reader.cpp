@@ -59,6 +59,21 @@ void JsonReader::integer(const std::string& key, int& out, long low, long high) 
   out = static_cast<int>(n);
 }
 
+void JsonReader::integer64(const std::string& key, std::int64_t& out, long long low, long long high) {
+  if (!has(key)) return;
+  const auto& v = value(key);
+  if (!v.is_number_integer()) fail(key, show(v) + " is not an integer");
+  // Above 2^63 nlohmann keeps an unsigned; it is out of any range we allow.
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(high)) {
+    fail(key, show(v) + " is outside " + std::to_string(low) + ".." + std::to_string(high));
+  }
+  const long long n = v.get<long long>();
+  if (n < low || n > high) {
+    fail(key, std::to_string(n) + " is outside " + std::to_string(low) + ".." + std::to_string(high));
+  }
+  out = n;
+}
+
 void JsonReader::unsignedInteger(const std::string& key, unsigned& out) {
   if (!has(key)) return;
   const auto& v = value(key);

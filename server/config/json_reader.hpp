@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -26,6 +27,7 @@ class JsonReader {
 
   void number(const std::string& key, double& out, double low, double high);
   void integer(const std::string& key, int& out, long low, long high);
+  void integer64(const std::string& key, std::int64_t& out, long long low, long long high);
   void unsignedInteger(const std::string& key, unsigned& out);
   void boolean(const std::string& key, bool& out);
   void string(const std::string& key, std::string& out, bool allow_empty = false);

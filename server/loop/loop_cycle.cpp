@@ -51,8 +51,9 @@ bool LoopCycle::insideImage(cv::Point2d p) const {
 void LoopCycle::ensureStarted() {
   if (started_) return;
   started_ = true;
-  // The head starts from neutral: the model assumes the horns are there already.
-  targets_ = control::neutralPositions(config_.servos);
+  // The head starts from neutral (the model assumes the horns are there already), or where
+  // the rig knows it is (a replayed recording starts where the recorded head was).
+  targets_ = rig_.initialPositions().value_or(control::neutralPositions(config_.servos));
   settle_.reset(targets_, rig_.clock().now());
   rig_.servos().setTargets(targets_);
   targets_ = rig_.servos().lastTargets();
@@ -276,13 +277,20 @@ void LoopCycle::noFrame() {
   status_.servo_controller = rig_.servos().status();
 }
 
-void LoopCycle::publish(const rig::StereoFrame& frame, double, bool processed) {
+void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool processed) {
   Annotations annotations;
   annotations.frame = frame_;
   annotations.faces = faces_;
   annotations.depth_mm = depth_mean_mm_;
   if (depth_) annotations.depth_sigma_mm = depth_->sigma_mm;
   annotations.converged = converged_ && processed;
+  annotations.mode = controller_->name();
+  annotations.processed = processed;
+  annotations.targets_qus = targets_;
+  for (Joint joint : kAllJoints) {
+    annotations.predicted_deg[static_cast<int>(joint)] = geometry::positionToAngle(
+        config_.servos.joint(joint), settle_.positionAt(joint, time_s));
+  }
   LoopStatus s;
   s.mode = controller_->name();
   s.converged = converged_;

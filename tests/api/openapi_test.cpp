@@ -74,14 +74,23 @@ TEST_F(OpenApi, EveryDocumentedOperationAnswers) {
       std::string upper = method;
       for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
       int status = 0;
+      std::string detail;
       if (url.rfind("/stream/", 0) == 0 || url == "/api/events") {
         httplib::Client client("127.0.0.1", app_->port());
         client.Get(url, [&](const httplib::Response& r) { status = r.status; return false; },
                    [](const char*, std::size_t) { return false; });
       } else {
-        status = request(app_->port(), upper, url, exampleBody(method, path)).status;
+        const JsonReply reply = request(app_->port(), upper, url, exampleBody(method, path));
+        status = reply.status;
+        if (reply.body.is_object() && reply.body.contains("detail")) detail = reply.body["detail"].dump();
       }
-      EXPECT_NE(status, 404) << upper << " " << url;
+      // A 404 only where the operation documents one (a recording that is not there), and
+      // never httplib's own "no route".
+      if (status == 404 && operation["responses"].contains("404")) {
+        EXPECT_EQ(detail.find("no route"), std::string::npos) << upper << " " << url;
+      } else {
+        EXPECT_NE(status, 404) << upper << " " << url;
+      }
       EXPECT_NE(status, 405) << upper << " " << url;
       // A 5xx only where the operation documents it (fixate without a face: 503).
       if (status >= 500) {

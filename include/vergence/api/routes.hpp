@@ -20,6 +20,8 @@ void registerStreamRoutes(Router& router, Services& services);
 void registerEventRoutes(Router& router, Services& services);
 // /api/experiments (the seed's depth experiment beside the live loop)
 void registerExperimentRoutes(Router& router, Services& services);
+// /api/recordings: start, stop, list, delete
+void registerRecordingRoutes(Router& router, Services& services);
 // the dashboard's static files
 void registerStaticRoutes(Router& router, Services& services);
 // /api/openapi.json, made from every route registered before it

@@ -11,6 +11,7 @@
 #include "vergence/experiment/experiment_manager.hpp"
 #include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
+#include "vergence/record/recorder.hpp"
 #include "vergence/rig/rig.hpp"
 
 namespace vergence::api {
@@ -25,6 +26,7 @@ struct Services {
   RequestCounters& requests;
   experiment::ExperimentManager& experiments;
   std::string web_root;     // folder of index.html, app.js, style.css
+  record::Recorder& recorder;  // POST/DELETE/GET /api/recordings
 };
 
 }  // namespace vergence::api

@@ -15,6 +15,8 @@
 #include "vergence/experiment/experiment_manager.hpp"
 #include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
+#include "vergence/loop/frame_tee.hpp"
+#include "vergence/record/recorder.hpp"
 #include "vergence/rig/rig.hpp"
 
 namespace vergence::app {
@@ -37,6 +39,7 @@ class Application {
   std::string url() const;
   loop::ControlLoop& loop() { return *loop_; }
   hub::FrameHub& hub() { return hub_; }
+  record::Recorder& recorder() { return *recorder_; }
   rig::Rig& rig() { return *rig_; }
   const api::HttpServer& http() const { return *http_; }
 
@@ -46,6 +49,8 @@ class Application {
   Config config_;
   std::unique_ptr<rig::Rig> rig_;
   hub::FrameHub hub_;
+  std::unique_ptr<record::Recorder> recorder_;  // before the loop: it publishes into it
+  loop::FrameTee sinks_;
   std::unique_ptr<loop::ControlLoop> loop_;
   std::unique_ptr<experiment::ExperimentManager> experiments_;
   api::SharedConfig shared_config_;

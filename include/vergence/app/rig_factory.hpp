@@ -12,4 +12,8 @@ namespace vergence::app {
 // Throws std::runtime_error naming the part that could not be made.
 std::unique_ptr<rig::Rig> makeRig(const Config& config);
 
+// What can be checked about the sources without opening a device: a replayed recording is
+// opened and read through. Throws ConfigError naming the key (--check-config and start).
+void checkSources(const Config& config);
+
 }  // namespace vergence::app

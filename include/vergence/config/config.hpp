@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -145,6 +146,23 @@ struct StateConfig {
   std::string dir = "state";  // relative paths are from the working directory
 };
 
+// Recording the cameras and the loop's decisions (POST /api/recordings), and playing a
+// recording back as a camera source ("replay:DIR").
+struct RecordingsConfig {
+  std::string dir;                       // empty: <state.dir>/recordings
+  double max_seconds = 600;              // one recording stops when it is this long
+  std::int64_t max_bytes = 2LL << 30;    // one recording stops before it grows past this
+  std::int64_t max_total_bytes = 20LL << 30;  // all recordings in dir together
+  int jpeg_quality = 90;                 // frames whose source gave no JPEG are encoded once
+  int queue_frames = 60;                 // stereo frames waiting for the disk; more are dropped
+  bool replay_realtime = true;           // false: replay stepped, as fast as the loop runs
+  bool replay_loop = true;               // start again at the end of a replayed recording
+};
+
+// "replay:DIR" names a recording as a camera source: DIR, else nullopt.
+inline constexpr const char* kReplayPrefix = "replay:";
+std::optional<std::string> replayFolder(const std::string& source);
+
 struct Config {
   HttpConfig http;
   CamerasConfig cameras;
@@ -154,9 +172,13 @@ struct Config {
   DetectorConfig detector;
   SimConfig sim;
   StateConfig state;
+  RecordingsConfig recordings;
 
   bool simulatedServos() const { return servos.device == "sim"; }
   bool simulatedCameras() const { return cameras.left == "sim" || cameras.right == "sim"; }
+  bool replayedCameras() const { return replayFolder(cameras.left).has_value(); }
+  // The recordings folder: recordings.dir, or <state.dir>/recordings.
+  std::string recordingsDir() const;
 };
 
 }  // namespace vergence

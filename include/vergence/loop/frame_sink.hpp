@@ -5,9 +5,11 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 
 #include <opencv2/core.hpp>
 
+#include "vergence/rig/servo_controller.hpp"
 #include "vergence/rig/stereo_camera.hpp"
 
 namespace vergence::loop {
@@ -25,6 +27,11 @@ struct Annotations {
   std::optional<double> depth_mm;
   std::optional<double> depth_sigma_mm;
   bool converged = false;
+  // What the loop decided on this frame, for recordings and their replay.
+  std::string mode;
+  bool processed = false;            // searched and controlled (else skipped while settling)
+  rig::JointPositions targets_qus{};  // commanded after this frame, clamped
+  std::array<double, 4> predicted_deg{};  // the motion model's horn angles at the exposure
 };
 
 class FrameSink {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include "vergence/config/config.hpp"
 #include "vergence/rig/clock.hpp"
@@ -20,6 +21,9 @@ class Rig {
   virtual ServoController& servos() = 0;
   // Non-null only for a simulated rig.
   virtual SimulationControl* simulation() { return nullptr; }
+  // Where the head is when the loop starts, when the rig knows it (a replayed recording);
+  // nullopt: at neutral.
+  virtual std::optional<JointPositions> initialPositions() const { return std::nullopt; }
 };
 
 }  // namespace vergence::rig
