@@ -524,8 +524,100 @@ async function loadHistory() {
   } catch (e) { /* the live samples fill the plot anyway */ }
 }
 
+// ---- recordings ----
+
+const rec = { current: null, fetchedAt: 0, timer: null, wasRecording: false };
+
+function fmtBytes(n) {
+  if (!Number.isFinite(n)) return '–';
+  if (n < 1024 * 1024) return `${(n / 1024).toFixed(0)} KiB`;
+  if (n < 1024 * 1024 * 1024) return `${(n / 1024 / 1024).toFixed(1)} MiB`;
+  return `${(n / 1024 / 1024 / 1024).toFixed(2)} GiB`;
+}
+
+function fmtDuration(s) {
+  if (!Number.isFinite(s)) return '–';
+  const whole = Math.floor(s);
+  return `${Math.floor(whole / 60)}:${String(whole % 60).padStart(2, '0')}`;
+}
+
+function showRecordingLive() {
+  const c = rec.current;
+  if (!c) return;
+  const elapsed = c.elapsed_s + (performance.now() - rec.fetchedAt) / 1000;
+  $('rec-elapsed').textContent = fmtDuration(elapsed);
+}
+
+function applyRecordings(data) {
+  const c = data.current;
+  rec.current = c;
+  rec.fetchedAt = performance.now();
+  $('rec-toggle').textContent = c ? 'Stop' : 'Record';
+  $('rec-toggle').classList.toggle('recording', !!c);
+  $('rec-state').textContent = c ? 'recording' : 'idle';
+  $('rec-state').classList.toggle('recording', !!c);
+  if (c) {
+    showRecordingLive();
+    $('rec-size').textContent = fmtBytes(c.bytes);
+    $('rec-frames').textContent = `${c.frames} frames`;
+    $('rec-dropped').textContent = c.dropped ? `${c.dropped} dropped (disk too slow)` : '';
+  } else {
+    $('rec-elapsed').textContent = '–';
+    $('rec-size').textContent = fmtBytes(data.total_bytes) + ' in all';
+    $('rec-frames').textContent = '';
+    $('rec-dropped').textContent = '';
+    if (rec.wasRecording && data.last_finished) {
+      const f = data.last_finished;
+      $('rec-message').textContent = `saved ${f.id}: ${f.seconds.toFixed(1)} s, ${fmtBytes(f.bytes)}` +
+        (f.stopped_because && f.stopped_because !== 'stopped' ? ` (stopped: ${f.stopped_because})` : '');
+    }
+  }
+  rec.wasRecording = !!c;
+  const list = $('rec-list');
+  list.replaceChildren();
+  for (const r of data.recordings.slice().reverse()) {
+    const li = document.createElement('li');
+    li.dataset.id = r.id;
+    li.title = `${r.folder}${r.error ? ` — ${r.error}` : ''}${r.stopped_because ? ` — ${r.stopped_because}` : ''}`;
+    const id = document.createElement('span');
+    id.className = 'id';
+    id.textContent = r.recording ? `● ${r.id}` : r.id;
+    const length = document.createElement('span');
+    length.className = 'n';
+    length.textContent = `${r.seconds.toFixed(1)} s · ${r.frames} fr`;
+    const size = document.createElement('span');
+    size.className = 'n';
+    size.textContent = fmtBytes(r.bytes);
+    li.append(id, length, size);
+    list.append(li);
+  }
+  clearTimeout(rec.timer);
+  rec.timer = setTimeout(loadRecordings, c ? 1000 : 5000);
+}
+
+async function loadRecordings() {
+  try {
+    applyRecordings(await api('GET', '/api/recordings'));
+  } catch (e) {
+    clearTimeout(rec.timer);
+    rec.timer = setTimeout(loadRecordings, 5000);
+  }
+}
+
+async function toggleRecording() {
+  $('rec-message').textContent = '';
+  try {
+    if (rec.current) await api('DELETE', '/api/recordings/current');
+    else await api('POST', '/api/recordings');
+  } catch (e) {
+    $('rec-message').textContent = e.message;
+  }
+  loadRecordings();
+}
+
 function main() {
   buildJoints();
+  $('rec-toggle').addEventListener('click', toggleRecording);
   $('recenter').addEventListener('click', recenter);
   $('fixate').addEventListener('click', fixate);
   $('step-qus').addEventListener('input', updateStepLabel);
@@ -549,6 +641,8 @@ function main() {
   connectEvents();
   pollHealth();
   setInterval(schedulePlot, 500);  // the time axis moves even when nothing new comes
+  loadRecordings();
+  setInterval(showRecordingLive, 250);  // the elapsed time runs between polls
 }
 
 main();

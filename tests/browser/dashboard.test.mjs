@@ -1,7 +1,7 @@
 // End-to-end: the real server on a free loopback port, the dashboard in Debian's chromium
 // (headless, driven by playwright-core). Checks the views update, the mode switch, a jog, the
-// depth, a short experiment from the Experiments card, and writes a screenshot under the build
-// folder.
+// depth, a short experiment from the Experiments card, the record button, and writes a
+// screenshot under the build folder.
 // Args: <server binary> <build dir>
 import { spawn } from 'node:child_process';
 import { mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
@@ -37,6 +37,7 @@ function startServer(fixedPort = 0, http = {}, name = 'config.json') {
     servos: { device: 'sim', on_exit: 'neutral' },
     control: { mode: 'geometric' },
     sim: { realtime: true, target: { motion: 'fixed', position_mm: [0, 0, 700] } },
+    state: { dir: path.join(work, 'state') },
   }, null, 2));
   const child = spawn(serverBinary, ['--config', config, '--port', String(fixedPort)], { stdio: ['ignore', 'pipe', 'pipe'] });
   let out = '';
@@ -228,6 +229,24 @@ async function main() {
     await eventually('the plot is shown', () => page.$eval('#exp-plot', (img) => img.complete && img.naturalWidth > 0));
     assert.match(await page.textContent('#exp-summary'), /eq\. 5\.1 \d+\.\d+ cm \(seed \d+\.\d+ cm\)/);
     assert.equal((await api('GET', '/api/status')).body.mode, 'geometric');
+    // The record button records: the card shows the running time and size, then the list has it.
+    rmSync(path.join(work, 'state', 'recordings'), { recursive: true, force: true });
+    await page.click('#rec-toggle');
+    await eventually('the card says recording', async () => (await page.textContent('#rec-state')) === 'recording');
+    const current = await eventually('the server records', async () => (await api('GET', '/api/recordings')).body.current);
+    await eventually('the size grows on the card', async () => /MiB|KiB/.test(await page.textContent('#rec-size')) &&
+      (await page.textContent('#rec-size')) !== '0 KiB');
+    await eventually('the elapsed time runs', async () => (await page.textContent('#rec-elapsed')) !== '0:00', 300);
+    assert.equal(await page.textContent('#rec-toggle'), 'Stop');
+    await page.click('#rec-toggle');
+    await eventually('the card says idle', async () => (await page.textContent('#rec-state')) === 'idle');
+    const listed = (await api('GET', '/api/recordings')).body.recordings;
+    assert.equal(listed.length, 1);
+    assert.equal(listed[0].id, current.id);
+    assert.ok(listed[0].frames > 0);
+    await eventually('the list shows it', async () =>
+      (await page.$$eval('#rec-list li', (items) => items.map((li) => li.dataset.id))).join() === current.id);
+    assert.match(await page.textContent('#rec-message'), new RegExp(`saved ${current.id}`));
 
     await sleep(1500);  // let the plot gather a little history for the picture
     const shot = path.join(work, 'dashboard.png');
@@ -251,7 +270,7 @@ async function main() {
     await stopServer(server);
     await tokenPrompt(context);
     await protectedViewing(context);
-    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel, experiments, token prompt, protected viewing');
+    console.log('ok: dashboard loads, views update, mode switch, jog, depth, sim panel, experiments, recording, token prompt, protected viewing');
   } finally {
     await context.close();
     rmSync(profile, { recursive: true, force: true });
