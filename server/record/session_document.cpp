@@ -43,6 +43,17 @@ std::string formatUtc(const char* pattern, bool millis) {
   return out;
 }
 
+// "http://user:password@camera/video" -> "http://camera/video": a URL's credentials stay out.
+std::string withoutUserInfo(const std::string& text) {
+  const auto scheme = text.find("://");
+  if (scheme == std::string::npos) return text;
+  const auto start = scheme + 3;
+  const auto end = text.find_first_of("/?#", start);
+  const auto at = text.rfind('@', end == std::string::npos ? std::string::npos : end);
+  if (at == std::string::npos || at < start) return text;
+  return text.substr(0, start) + text.substr(at + 1);
+}
+
 }  // namespace
 
 nlohmann::json redactSecrets(nlohmann::json document) {
@@ -57,6 +68,8 @@ nlohmann::json redactSecrets(nlohmann::json document) {
     }
   } else if (document.is_array()) {
     for (auto& element : document) element = redactSecrets(std::move(element));
+  } else if (document.is_string()) {
+    document = withoutUserInfo(document.get<std::string>());
   }
   return document;
 }

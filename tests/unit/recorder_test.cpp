@@ -290,7 +290,8 @@ TEST(RedactSecrets, RemovesSecretsAtEveryDepthAndKeepsTheirFilePaths) {
        {{"bind", "127.0.0.1"}, {"token", "s3cret-token"}, {"token_file", "/etc/vergence/token"}}},
       {"mqtt",
        {{"host", "broker"}, {"password", "pw"}, {"password_file", "/run/pw"}, {"api_secret", "x"}}},
-      {"list", {{{"access_token", "t"}, {"keep", 1}}}}};
+      {"list", {{{"access_token", "t"}, {"keep", 1}}}},
+      {"cameras", {{"left", "http://admin:hunter2@10.0.0.5:8080/video?x=a@b"}, {"right", "sim"}}}};
   const nlohmann::json clean = record::redactSecrets(config);
   const std::string text = clean.dump();
   EXPECT_EQ(text.find("s3cret-token"), std::string::npos);
@@ -301,6 +302,9 @@ TEST(RedactSecrets, RemovesSecretsAtEveryDepthAndKeepsTheirFilePaths) {
   EXPECT_EQ(clean["mqtt"]["password_file"], "/run/pw");
   EXPECT_FALSE(clean["list"][0].contains("access_token"));
   EXPECT_EQ(clean["list"][0]["keep"], 1);
+  EXPECT_EQ(text.find("hunter2"), std::string::npos);
+  EXPECT_EQ(clean["cameras"]["left"], "http://10.0.0.5:8080/video?x=a@b") << "a URL without its credentials";
+  EXPECT_EQ(clean["cameras"]["right"], "sim");
 }
 
 }  // namespace

@@ -13,7 +13,8 @@ namespace vergence::record {
 
 // The configuration as configToJson gives it, without any secret: keys named token,
 // password or secret (or ending in _token, _password, _secret) are removed at every depth.
-// Paths to files that hold secrets (token_file, password_file) stay: they are not secret.
+// Paths to files that hold secrets (token_file, password_file) stay: they are not secret. A
+// URL's credentials (http://user:password@host/...) are taken out of every string.
 nlohmann::json redactSecrets(nlohmann::json document);
 
 struct SessionStart {
