@@ -29,10 +29,10 @@ std::vector<SweepPose> Acquisition::sweepPattern() {
   return poses;
 }
 
-std::vector<double> Acquisition::rayDepths(const vision::FaceMeasurement& face,
+std::vector<double> Acquisition::rayDepths(geometry::Eye eye, const vision::FaceMeasurement& face,
                                            std::optional<double> current_depth) const {
   const double width = std::max(1.0, face.box.width);
-  const double by_size = context_.camera.fx() * kFaceWidthMm / width;
+  const double by_size = context_.camera(eye).fx() * kFaceWidthMm / width;
   std::vector<double> depths{by_size};
   if (context_.control.initial_depth_mm > 0) depths.push_back(context_.control.initial_depth_mm);
   if (current_depth) depths.push_back(*current_depth);
@@ -43,8 +43,8 @@ std::vector<double> Acquisition::rayDepths(const vision::FaceMeasurement& face,
 std::optional<ControlCommand> Acquisition::searchAlongRay(geometry::Eye eye,
                                                           const vision::FaceMeasurement& face,
                                                           const HeadState& head) {
-  const std::vector<double> depths = rayDepths(face, head.depth_mm);
-  const cv::Vec3d ray = context_.camera.pixelToRay(face.centre);
+  const std::vector<double> depths = rayDepths(eye, face, head.depth_mm);
+  const cv::Vec3d ray = context_.camera(eye).pixelToRay(face.centre);
   for (std::size_t tries = 0; tries < depths.size(); ++tries) {
     const double depth = depths[ray_try_++ % depths.size()];
     const auto point = context_.head.pointOnRayAtDepth(head.angles, eye, ray, depth);

@@ -4,21 +4,21 @@
 #include <algorithm>
 #include <cmath>
 
-#include "vergence/geometry/joint_mapping.hpp"
 
 namespace vergence::control {
 
 namespace {
 
-double clampToRange(const JointConfig& joint, double angle_deg) {
-  const geometry::AngleRange range = geometry::angleRange(joint);
+double clampToRange(const ControlContext& context, Joint joint, double angle_deg) {
+  const geometry::AngleRange range = context.range(joint);
   return std::clamp(angle_deg, range.low_deg, range.high_deg);
 }
 
-double keepIfSmall(const JointConfig& joint, double wanted_deg, double current_deg, bool keep) {
+double keepIfSmall(const ControlContext& context, Joint joint, double wanted_deg,
+                   double current_deg, bool keep) {
   if (!keep) return wanted_deg;
-  const double change_qus = std::abs(wanted_deg - current_deg) * joint.qus_per_degree;
-  return change_qus < joint.deadband_qus ? current_deg : wanted_deg;
+  const double change_qus = std::abs(wanted_deg - current_deg) * context.qusPerDegree(joint);
+  return change_qus < context.servos.joint(joint).deadband_qus ? current_deg : wanted_deg;
 }
 
 }  // namespace
@@ -28,12 +28,12 @@ std::optional<geometry::HeadAngles> aimAt(const ControlContext& context, const c
                                           KeepSmallNeckMoves keep) {
   const auto ideal = context.head.lookAt(point_mm);
   if (!ideal) return std::nullopt;
-  const JointConfig& pan = context.servos.joint(Joint::Pan);
-  const JointConfig& tilt = context.servos.joint(Joint::Tilt);
-  const double pan_deg =
-      keepIfSmall(pan, clampToRange(pan, ideal->pan_deg), current.pan_deg, keep.pan);
-  const double tilt_deg =
-      keepIfSmall(tilt, clampToRange(tilt, ideal->tilt_deg), current.tilt_deg, keep.tilt);
+  const double pan_deg = keepIfSmall(context, Joint::Pan,
+                                     clampToRange(context, Joint::Pan, ideal->pan_deg),
+                                     current.pan_deg, keep.pan);
+  const double tilt_deg = keepIfSmall(context, Joint::Tilt,
+                                      clampToRange(context, Joint::Tilt, ideal->tilt_deg),
+                                      current.tilt_deg, keep.tilt);
   if (pan_deg == ideal->pan_deg && tilt_deg == ideal->tilt_deg) return ideal;
   return context.head.vergeOn(point_mm, pan_deg, tilt_deg);
 }

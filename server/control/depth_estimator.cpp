@@ -11,8 +11,8 @@ std::optional<DepthReading> estimateDepth(const ControlContext& context,
                                           const vision::StereoFaces& faces) {
   if (!faces.both()) return std::nullopt;
   const auto hit = geometry::triangulateRays(context.head, angles,
-                                             context.camera.pixelToRay(faces.eyes[0]->centre),
-                                             context.camera.pixelToRay(faces.eyes[1]->centre));
+                                             context.camera(geometry::Eye::Left).pixelToRay(faces.eyes[0]->centre),
+                                             context.camera(geometry::Eye::Right).pixelToRay(faces.eyes[1]->centre));
   if (!hit) return std::nullopt;
   DepthReading reading;
   reading.depth_mm = hit->depth_mm;
@@ -20,7 +20,8 @@ std::optional<DepthReading> estimateDepth(const ControlContext& context,
   reading.ray_gap_mm = hit->ray_gap_mm;
   reading.refined = faces.match_score.has_value();
   reading.sigma_mm = geometry::depthUncertaintyMm(
-      {hit->depth_mm, context.head.baselineMm(), context.camera.fx(),
+      {hit->depth_mm, context.head.baselineMm(),
+       0.5 * (context.camera(geometry::Eye::Left).fx() + context.camera(geometry::Eye::Right).fx()),
        reading.refined ? kRefinedSigmaPx : kBoxSigmaPx, context.servoStepDeg()});
   reading.seed_depth_mm = geometry::seedDepthFromVergence(context.head.baselineMm(),
                                                           angles.left_deg, angles.right_deg);

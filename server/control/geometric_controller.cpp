@@ -35,29 +35,32 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
   command.fixation = true;
   command.reason = "fixate";
   const auto hit = geometry::triangulateRays(context_.head, head.angles,
-                                             context_.camera.pixelToRay(left.centre),
-                                             context_.camera.pixelToRay(right.centre));
+                                             context_.camera(geometry::Eye::Left).pixelToRay(left.centre),
+                                             context_.camera(geometry::Eye::Right).pixelToRay(right.centre));
   // Per axis: an eye horizontally, tilt vertically, off by more than tolerance / sqrt(2) must
   // get there even when the correction is below its deadband; with both axes inside that,
   // the eye is inside the tolerance, so an unconverged head always has a decisive move left.
   const double axis_tolerance = context_.control.converge_tolerance_px / std::sqrt(2.0);
-  const cv::Point2d centre = context_.camera.centre();
-  const bool tilt_off = std::abs(0.5 * (left.centre.y + right.centre.y) - centre.y) > axis_tolerance;
+  const cv::Point2d left_centre = context_.camera(geometry::Eye::Left).centre();
+  const cv::Point2d right_centre = context_.camera(geometry::Eye::Right).centre();
+  const bool tilt_off = std::abs(0.5 * ((left.centre.y - left_centre.y) +
+                                        (right.centre.y - right_centre.y))) > axis_tolerance;
   std::optional<geometry::HeadAngles> angles;
   if (hit) angles = aimAt(context_, hit->point_mm, head.angles, {true, !tilt_off});
   if (!angles) {
     // Rays that do not meet ahead (parallel, or a wrong pairing): each eye its own angle.
     angles = head.angles;
-    angles->left_deg += geometry::vergenceCorrectionDeg(context_.camera, geometry::Eye::Left,
-                                                        left.centre);
-    angles->right_deg += geometry::vergenceCorrectionDeg(context_.camera, geometry::Eye::Right,
-                                                         right.centre);
+    angles->left_deg += geometry::vergenceCorrectionDeg(context_.camera(geometry::Eye::Left),
+                                                        geometry::Eye::Left, left.centre);
+    angles->right_deg += geometry::vergenceCorrectionDeg(context_.camera(geometry::Eye::Right),
+                                                         geometry::Eye::Right, right.centre);
   }
   if (!context_.control.geometric_tilt || !hit) {
-    // Tilt by the camera model's vertical angle of the mean face height (positive down).
-    const cv::Point2d mean = 0.5 * (left.centre + right.centre);
-    angles->tilt_deg = head.angles.tilt_deg -
-                       context_.camera.verticalAngle(mean) * 180.0 / M_PI;
+    // Tilt by each camera model's vertical angle of the face, averaged (positive down).
+    const double vertical =
+        0.5 * (context_.camera(geometry::Eye::Left).verticalAngle(left.centre) +
+               context_.camera(geometry::Eye::Right).verticalAngle(right.centre));
+    angles->tilt_deg = head.angles.tilt_deg - vertical * 180.0 / M_PI;
   }
   command.angles = *angles;
   const auto decisiveIf = [](bool off) {
@@ -67,9 +70,9 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
   command.policy[static_cast<int>(Joint::Tilt)] =
       decisiveIf(tilt_off);
   command.policy[static_cast<int>(Joint::Left)] =
-      decisiveIf(std::abs(left.centre.x - centre.x) > axis_tolerance);
+      decisiveIf(std::abs(left.centre.x - left_centre.x) > axis_tolerance);
   command.policy[static_cast<int>(Joint::Right)] =
-      decisiveIf(std::abs(right.centre.x - centre.x) > axis_tolerance);
+      decisiveIf(std::abs(right.centre.x - right_centre.x) > axis_tolerance);
   return command;
 }
 
@@ -79,7 +82,7 @@ std::optional<ControlCommand> GeometricController::update(const vision::StereoFa
   if (on_command && !fixation_requested_) return std::nullopt;
   if (!faces.both()) return acquisition_.update(faces, head);
   acquisition_.found();
-  if (!on_command && facesOnTarget(faces, context_.camera, context_.control.converge_tolerance_px)) {
+  if (!on_command && facesOnTarget(faces, context_.cameras, context_.control.converge_tolerance_px)) {
     return std::nullopt;
   }
   fixation_requested_ = false;

@@ -16,11 +16,11 @@ void GradualController::setContext(const ControlContext& context) {
 std::optional<ControlCommand> GradualController::step(const vision::StereoFaces& faces,
                                                       const HeadState& head) const {
   const double gain = context_.control.gradual_gain_qus_per_px;
-  const cv::Point2d centre = context_.camera.centre();
-  const cv::Point2d left = faces.eyes[0]->centre - centre;
-  const cv::Point2d right = faces.eyes[1]->centre - centre;
+  const cv::Point2d left = faces.eyes[0]->centre - context_.camera(geometry::Eye::Left).centre();
+  const cv::Point2d right =
+      faces.eyes[1]->centre - context_.camera(geometry::Eye::Right).centre();
   const auto degrees = [&](Joint joint, double pixels) {
-    return gain * pixels / context_.servos.joint(joint).qus_per_degree;
+    return gain * pixels / context_.qusPerDegree(joint);
   };
   ControlCommand command;
   command.reason = "step";
@@ -33,13 +33,13 @@ std::optional<ControlCommand> GradualController::step(const vision::StereoFaces&
   a.tilt_deg -= degrees(Joint::Tilt, 0.5 * (left.y + right.y));
   // The neck takes part of the asymmetry and the eyes turn back by as much.
   const double pan = kPanShare * 0.5 * (head.angles.left_deg - head.angles.right_deg);
-  const double pan_qus = std::abs(pan) * context_.servos.joint(Joint::Pan).qus_per_degree;
+  const double pan_qus = std::abs(pan) * context_.qusPerDegree(Joint::Pan);
   if (pan_qus >= 1.0) {
     a.pan_deg += pan;
     a.left_deg -= pan;
     a.right_deg += pan;
   }
-  const bool on = facesOnTarget(faces, context_.camera, context_.control.converge_tolerance_px);
+  const bool on = facesOnTarget(faces, context_.cameras, context_.control.converge_tolerance_px);
   if (on && pan_qus < context_.servos.joint(Joint::Pan).deadband_qus) return std::nullopt;
   return command;
 }

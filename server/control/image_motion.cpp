@@ -8,9 +8,9 @@ std::optional<cv::Point2d> imageShift(const ControlContext& context, geometry::E
                                       const geometry::HeadAngles& from,
                                       const geometry::HeadAngles& to) {
   const auto point =
-      context.head.pointOnRayAtDepth(from, eye, context.camera.pixelToRay(pixel), depth_mm);
+      context.head.pointOnRayAtDepth(from, eye, context.camera(eye).pixelToRay(pixel), depth_mm);
   if (!point) return std::nullopt;
-  const auto moved = context.camera.project(context.head.eyePose(to, eye).toLocal(*point));
+  const auto moved = context.camera(eye).project(context.head.eyePose(to, eye).toLocal(*point));
   if (!moved) return std::nullopt;
   return *moved - pixel;
 }

@@ -30,21 +30,35 @@ int overshootTarget(const JointConfig& joint, int current, int wanted) {
   return geometry::clampPosition(joint, current - direction * step);
 }
 
+// Where an eye goes first so that it arrives at `wanted` from below, or nullopt when it may go
+// straight there (it comes from below anyway, with the horn already lagging on that side).
+std::optional<int> belowTarget(const JointConfig& joint, int current, int wanted, int approach) {
+  if (joint.deadband_qus <= 0) return std::nullopt;
+  const int step = static_cast<int>(std::ceil(joint.deadband_qus)) + 1;
+  const int rise = wanted - current;
+  if (rise >= step || (rise > 0 && approach > 0)) return std::nullopt;
+  const int via = wanted - step;
+  if (via < joint.min_qus) return std::nullopt;  // at the bottom limit: from above it must be
+  return via;
+}
+
 }  // namespace
 
-MovePlan planMove(const ServosConfig& servos, const rig::JointPositions& current,
-                  const ControlCommand& command) {
+bool approachesFromBelow(Joint joint) { return joint == Joint::Left || joint == Joint::Right; }
+
+MovePlan planMove(const ControlContext& context, const rig::JointPositions& current,
+                  const ControlCommand& command, const Approach& approach) {
   MovePlan plan;
+  plan.approach = approach;
   plan.now = current;
   rig::JointPositions final_targets = current;
   bool needs_return = false;
   for (Joint joint : kAllJoints) {
     const int i = static_cast<int>(joint);
-    const JointConfig& config = servos.joint(joint);
+    const JointConfig& config = context.servos.joint(joint);
     if (!std::isfinite(angleOf(command.angles, joint))) continue;  // a degenerate solution: hold
     bool limited = false;
-    const int wanted =
-        geometry::angleToClampedPosition(config, angleOf(command.angles, joint), &limited);
+    const int wanted = context.clampedPositionOf(joint, angleOf(command.angles, joint), &limited);
     plan.at_limit[i] = limited;
     const int delta = std::abs(wanted - current[i]);
     if (delta == 0) continue;
@@ -53,7 +67,13 @@ MovePlan planMove(const ServosConfig& servos, const rig::JointPositions& current
     if (small && command.policy[i] == MovePolicy::HoldIfSmall) continue;
     plan.moved[i] = true;
     final_targets[i] = wanted;
-    if (small && command.policy[i] == MovePolicy::Decisive) {
+    if (approachesFromBelow(joint)) {
+      const std::optional<int> via = belowTarget(config, current[i], wanted, approach[i]);
+      plan.now[i] = via.value_or(wanted);
+      plan.approach[i] = via || wanted > current[i] ? 1 : -1;
+      plan.below_deadband[i] = plan.below_deadband[i] && !via;
+      needs_return = needs_return || via.has_value();
+    } else if (small && command.policy[i] == MovePolicy::Decisive) {
       plan.now[i] = overshootTarget(config, current[i], wanted);
       plan.below_deadband[i] = false;  // both moves are decisive
       needs_return = true;
@@ -63,13 +83,6 @@ MovePlan planMove(const ServosConfig& servos, const rig::JointPositions& current
   }
   if (needs_return) plan.then = final_targets;
   return plan;
-}
-
-geometry::HeadAngles anglesOf(const ServosConfig& servos, const rig::JointPositions& p) {
-  const auto angle = [&](Joint j) {
-    return geometry::positionToAngle(servos.joint(j), p[static_cast<int>(j)]);
-  };
-  return {angle(Joint::Pan), angle(Joint::Tilt), angle(Joint::Left), angle(Joint::Right)};
 }
 
 rig::JointPositions neutralPositions(const ServosConfig& servos) {

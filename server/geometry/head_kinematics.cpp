@@ -32,8 +32,11 @@ Pose HeadKinematics::eyePose(const HeadAngles& a, Eye eye) const {
   const double side = eye == Eye::Left ? -1.0 : 1.0;
   // Positive vergence turns each eye inward: the left toward +x, the right toward -x.
   const double turn = eye == Eye::Left ? a.left_deg : -a.right_deg;
-  return {head.rotation * rotationAboutY(turn * kDeg),
-          head.rotation * cv::Vec3d(side * baseline_mm_ / 2.0, 0, 0)};
+  const cv::Matx33d rotation = head.rotation * rotationAboutY(turn * kDeg);
+  // The optical centre lies on the optical axis, so aiming the axis at a point needs the same
+  // angle wherever along it the centre sits; only rays off the axis start elsewhere.
+  return {rotation, head.rotation * cv::Vec3d(side * baseline_mm_ / 2.0, 0, 0) +
+                        rotation * cv::Vec3d(0, 0, ahead_mm_)};
 }
 
 std::optional<HeadAngles> HeadKinematics::lookAt(const cv::Vec3d& p) const {

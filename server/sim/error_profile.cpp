@@ -22,6 +22,12 @@ constexpr double kSeedNeutralErrorDeg = 0.5;
 constexpr double kSeedScaleError = 0.02;
 constexpr double kSeedNoiseSigma = 2.0;
 constexpr double kSeedBlurSigma = 0.7;
+// A webcam's principal point is rarely within a few pixels of the centre, and its lens bends
+// lines a little; a ruler reading of where the optical centre sits is good to a few mm.
+constexpr double kSeedPrincipalPointPx = 8.0;
+constexpr double kSeedK1 = 0.06;
+constexpr double kSeedK2 = 0.03;
+constexpr double kSeedAheadErrorMm = 2.0;
 
 ErrorProfile seedLike(const Config& config) {
   ErrorProfile p;
@@ -35,6 +41,16 @@ ErrorProfile seedLike(const Config& config) {
   }
   p.noise_sigma = kSeedNoiseSigma;
   p.blur_sigma = kSeedBlurSigma;
+  // Drawn after the others, so a seed keeps the FoV, neutral and scale errors it always had.
+  for (cv::Point2d& o : p.principal_point_offset_px) {
+    o.x = symmetric(rng, kSeedPrincipalPointPx);
+    o.y = symmetric(rng, kSeedPrincipalPointPx);
+  }
+  for (auto& k : p.radial_k) {
+    k[0] = symmetric(rng, kSeedK1);
+    k[1] = symmetric(rng, kSeedK2);
+  }
+  p.optical_centre_ahead_error_mm = symmetric(rng, kSeedAheadErrorMm);
   return p;
 }
 
@@ -57,6 +73,24 @@ ErrorProfile ErrorProfile::fromConfig(const Config& config) {
 
 double ErrorProfile::trueHfovDeg(double configured_hfov_deg, geometry::Eye eye) const {
   return configured_hfov_deg + hfov_error_deg[static_cast<int>(eye)];
+}
+
+geometry::CameraModel ErrorProfile::trueCamera(const CamerasConfig& cameras,
+                                              geometry::Eye eye) const {
+  const int e = static_cast<int>(eye);
+  const geometry::CameraModel pinhole =
+      geometry::CameraModel::fromFov(cameras.width, cameras.height, trueHfovDeg(cameras.hfov_deg, eye));
+  CameraCalibration c;
+  c.fx = pinhole.fx();
+  c.fy = pinhole.fy();
+  c.cx = pinhole.cx() + principal_point_offset_px[e].x;
+  c.cy = pinhole.cy() + principal_point_offset_px[e].y;
+  if (radial_k[e][0] != 0 || radial_k[e][1] != 0) c.distortion = {radial_k[e][0], radial_k[e][1], 0, 0};
+  return geometry::CameraModel::fromCalibration(cameras.width, cameras.height, c);
+}
+
+double ErrorProfile::trueOpticalCentreAheadMm(const RigConfig& rig) const {
+  return rig.optical_centre_ahead_mm + optical_centre_ahead_error_mm;
 }
 
 double ErrorProfile::physicalAngle(const JointConfig& nominal, Joint joint, double horn_qus) const {

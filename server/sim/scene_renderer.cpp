@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
@@ -76,20 +77,68 @@ cv::Mat outlineMask(const std::vector<cv::Point2d>& outline, const cv::Rect& roi
   return mask;
 }
 
+// The pinhole camera with the same intrinsics on a canvas `margin` pixels larger on each side.
+geometry::CameraModel pinholeCanvas(const geometry::CameraModel& camera, int margin) {
+  CameraCalibration c{camera.fx(), camera.fy(), camera.cx() + margin, camera.cy() + margin, {}};
+  return geometry::CameraModel::fromCalibration(camera.width() + 2 * margin,
+                                                camera.height() + 2 * margin, c);
+}
+
+// For every pixel of a distorted image, the pinhole canvas pixel that shows the same ray:
+// the planes are drawn through the pinhole (exact homographies), then bent once by a remap.
+void distortionMaps(const geometry::CameraModel& camera, int margin, cv::Mat& map_x,
+                    cv::Mat& map_y) {
+  std::vector<cv::Point2d> pixels;
+  pixels.reserve(static_cast<std::size_t>(camera.width()) * camera.height());
+  for (int y = 0; y < camera.height(); ++y) {
+    for (int x = 0; x < camera.width(); ++x) pixels.emplace_back(x + 0.5, y + 0.5);  // centres
+  }
+  const cv::Matx33d k = intrinsics(camera);
+  std::vector<cv::Point2d> rays;
+  cv::undistortPoints(pixels, rays, k, camera.distortion(), cv::noArray(), cv::noArray(),
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 1e-10));
+  map_x.create(camera.height(), camera.width(), CV_32FC1);
+  map_y.create(camera.height(), camera.width(), CV_32FC1);
+  for (int y = 0, i = 0; y < camera.height(); ++y) {
+    for (int x = 0; x < camera.width(); ++x, ++i) {
+      // Pinhole edges -> remap's centres.
+      map_x.at<float>(y, x) =
+          static_cast<float>(camera.fx() * rays[i].x + camera.cx() + margin - 0.5);
+      map_y.at<float>(y, x) =
+          static_cast<float>(camera.fy() * rays[i].y + camera.cy() + margin - 0.5);
+    }
+  }
+}
+
 }  // namespace
 
 SceneRenderer::SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
-                             std::array<geometry::CameraModel, 2> eyes)
-    : scene_(std::move(scene)), face_(std::move(face)), head_(baseline_mm), eyes_(eyes) {}
+                             std::array<geometry::CameraModel, 2> eyes,
+                             double optical_centre_ahead_mm)
+    : scene_(std::move(scene)),
+      face_(std::move(face)),
+      head_(baseline_mm, optical_centre_ahead_mm),
+      eyes_(eyes) {
+  for (int e = 0; e < 2; ++e) {
+    if (eyes_[e].distortion().empty()) continue;
+    const int margin = eyes_[e].width() / 8;
+    pinhole_[e] = pinholeCanvas(eyes_[e], margin);
+    distortionMaps(eyes_[e], margin, distort_x_[e], distort_y_[e]);
+  }
+}
 
 cv::Mat SceneRenderer::render(const geometry::HeadAngles& physical, geometry::Eye eye,
                               const cv::Vec3d& target_mm) const {
-  const geometry::CameraModel& cam = camera(eye);
+  const int e = static_cast<int>(eye);
+  const geometry::CameraModel& cam = pinhole_[e] ? *pinhole_[e] : camera(eye);
   cv::Mat image(cam.height(), cam.width(), CV_8UC3, cv::Scalar::all(0));
   const geometry::Pose pose = head_.eyePose(physical, eye);
   for (const TexturedPlane& plane : scene_.planes()) drawPlane(image, plane, pose, cam);
   drawPlane(image, face_.planeAt(target_mm), pose, cam);
-  return image;
+  if (!pinhole_[e]) return image;
+  cv::Mat bent;
+  cv::remap(image, bent, distort_x_[e], distort_y_[e], cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+  return bent;
 }
 
 std::optional<cv::Point2d> SceneRenderer::project(const geometry::HeadAngles& physical,

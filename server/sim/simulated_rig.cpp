@@ -32,12 +32,10 @@ FaceBillboard makeFace(const Config& config) {
 std::shared_ptr<const SceneRenderer> makeRenderer(const Config& config,
                                                   const ErrorProfile& profile) {
   const CamerasConfig& c = config.cameras;
-  const auto eye = [&](geometry::Eye e) {
-    return geometry::CameraModel::fromFov(c.width, c.height, profile.trueHfovDeg(c.hfov_deg, e));
-  };
   return std::make_shared<const SceneRenderer>(
       Scene::room(config.sim.seed), makeFace(config), config.rig.baseline_mm,
-      std::array{eye(geometry::Eye::Left), eye(geometry::Eye::Right)});
+      std::array{profile.trueCamera(c, geometry::Eye::Left), profile.trueCamera(c, geometry::Eye::Right)},
+      profile.trueOpticalCentreAheadMm(config.rig));
 }
 
 // The Maestro's channels from the joints, with the deadband the profile says the horns have.

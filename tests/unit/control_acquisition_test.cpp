@@ -17,7 +17,7 @@ TEST(Acquisition, OneEyeLooksAlongItsRayAtTheDepthTheFaceSizeSuggests) {
   const cv::Vec3d p(0, 0, 300);
   const geometry::HeadAngles start{0, 0, 2, 2};
   // A 150 mm face at 300 mm is fx * 150 / 300 px wide.
-  const double box = c.camera.fx() * 150 / 300;
+  const double box = c.camera(geometry::Eye::Left).fx() * 150 / 300;
   vision::StereoFaces faces = observe(c, start, p, box);
   faces.eyes[1].reset();  // the right eye does not see it
   ASSERT_TRUE(faces.eyes[0]);
@@ -28,7 +28,7 @@ TEST(Acquisition, OneEyeLooksAlongItsRayAtTheDepthTheFaceSizeSuggests) {
   for (geometry::Eye eye : {geometry::Eye::Left, geometry::Eye::Right}) {
     const auto pixel = projectInto(c, command->angles, eye, p);
     ASSERT_TRUE(pixel);
-    EXPECT_NEAR(pixel->x, c.camera.cx(), 1.0);
+    EXPECT_NEAR(pixel->x, c.camera(geometry::Eye::Left).cx(), 1.0);
   }
 }
 
@@ -37,9 +37,9 @@ TEST(Acquisition, LaterGuessesTryOtherDepths) {
   Acquisition acquisition(c);
   vision::FaceMeasurement face;
   face.box = {300, 200, 100, 100};
-  const auto depths = acquisition.rayDepths(face, 800.0);
+  const auto depths = acquisition.rayDepths(geometry::Eye::Left, face, 800.0);
   ASSERT_GE(depths.size(), 4u);
-  EXPECT_NEAR(depths[0], c.camera.fx() * 1.5, 1e-9);
+  EXPECT_NEAR(depths[0], c.camera(geometry::Eye::Left).fx() * 1.5, 1e-9);
   EXPECT_DOUBLE_EQ(depths[1], 800.0);
 }
 

@@ -18,8 +18,8 @@ void expectCentred(const ControlContext& c, const geometry::HeadAngles& a, const
   for (geometry::Eye eye : {geometry::Eye::Left, geometry::Eye::Right}) {
     const auto pixel = projectInto(c, a, eye, p);
     ASSERT_TRUE(pixel);
-    EXPECT_NEAR(pixel->x, c.camera.cx(), 0.01);
-    EXPECT_NEAR(pixel->y, c.camera.cy(), 0.01);
+    EXPECT_NEAR(pixel->x, c.camera(eye).cx(), 0.01);
+    EXPECT_NEAR(pixel->y, c.camera(eye).cy(), 0.01);
   }
 }
 

@@ -10,9 +10,16 @@
 namespace vergence::control {
 namespace {
 
+ControlContext contextOf(const ServosConfig& servos,
+                         const geometry::HeadCalibration& calibration = {}) {
+  Config config;
+  config.servos = servos;
+  return ControlContext::fromConfig(config, 0, 0, calibration);
+}
+
 ControlCommand commandFor(const ServosConfig& servos, rig::JointPositions p, MovePolicy policy) {
   ControlCommand command;
-  command.angles = anglesOf(servos, p);
+  command.angles = contextOf(servos).anglesOf(p);
   command.policy = {policy, policy, policy, policy};
   return command;
 }
@@ -20,44 +27,99 @@ ControlCommand commandFor(const ServosConfig& servos, rig::JointPositions p, Mov
 TEST(MovePlanner, LargeMovesGoStraightThere) {
   const ServosConfig servos = defaultServos();
   const rig::JointPositions now{5984, 5984, 5984, 5984};
-  const auto plan = planMove(servos, now, commandFor(servos, {6100, 5900, 6400, 5500},
-                                                     MovePolicy::Decisive));
-  EXPECT_EQ(plan.now, (rig::JointPositions{6100, 5900, 6400, 5500}));
+  const auto plan = planMove(contextOf(servos), now, commandFor(servos, {6100, 5900, 6400, 6500},
+                                                     MovePolicy::Decisive), {0, 0, 1, 1});
+  EXPECT_EQ(plan.now, (rig::JointPositions{6100, 5900, 6400, 6500}));
   EXPECT_FALSE(plan.then);
   EXPECT_FALSE(plan.below_deadband[2]);
 }
 
-TEST(MovePlanner, DecisiveSmallMoveOvershootsAndReturnsBothAboveTheDeadband) {
+TEST(MovePlanner, DecisiveSmallNeckMoveOvershootsAndReturnsBothAboveTheDeadband) {
   const ServosConfig servos = defaultServos();
-  const rig::JointPositions now{5984, 5984, 6000, 5984};
-  const auto plan = planMove(servos, now, commandFor(servos, {5984, 5984, 6007, 5984},
-                                                     MovePolicy::Decisive));
+  const rig::JointPositions now{5984, 6000, 5984, 5984};
+  const auto plan = planMove(contextOf(servos), now, commandFor(servos, {5984, 6007, 5984, 5984},
+                                                                MovePolicy::Decisive));
   ASSERT_TRUE(plan.then);
-  const double deadband = servos.joint(Joint::Left).deadband_qus;
-  EXPECT_GT(std::abs(plan.now[2] - now[2]), deadband);
-  EXPECT_GT(std::abs((*plan.then)[2] - plan.now[2]), deadband);
-  EXPECT_EQ((*plan.then)[2], 6007);
-  EXPECT_FALSE(plan.below_deadband[2]);
+  const double deadband = servos.joint(Joint::Tilt).deadband_qus;
+  EXPECT_GT(std::abs(plan.now[1] - now[1]), deadband);
+  EXPECT_GT(std::abs((*plan.then)[1] - plan.now[1]), deadband);
+  EXPECT_EQ((*plan.then)[1], 6007);
+  EXPECT_FALSE(plan.below_deadband[1]);
   EXPECT_FALSE(plan.moved[0]);
 }
 
 TEST(MovePlanner, OvershootTurnsAroundAtALimit) {
   const ServosConfig servos = defaultServos();
-  const int max = servos.joint(Joint::Left).max_qus;
-  const rig::JointPositions now{5984, 5984, max - 8, 5984};
+  const int max = servos.joint(Joint::Tilt).max_qus;
+  const rig::JointPositions now{5984, max - 8, 5984, 5984};
   const auto plan =
-      planMove(servos, now, commandFor(servos, {5984, 5984, max - 2, 5984}, MovePolicy::Decisive));
+      planMove(contextOf(servos), now, commandFor(servos, {5984, max - 2, 5984, 5984}, MovePolicy::Decisive));
   ASSERT_TRUE(plan.then);
-  EXPECT_LT(plan.now[2], now[2]);
-  EXPECT_LE(plan.now[2], max);
-  EXPECT_EQ((*plan.then)[2], max - 2);
+  EXPECT_LT(plan.now[1], now[1]);
+  EXPECT_LE(plan.now[1], max);
+  EXPECT_EQ((*plan.then)[1], max - 2);
+}
+
+// An eye comes to rest half its deadband short of its pulse on the side it came from: every
+// arrival is from below, so that the rest error is one constant offset.
+TEST(MovePlanner, AnEyeMovingDownGoesBelowFirstAndArrivesFromBelow) {
+  const ServosConfig servos = defaultServos();
+  const double deadband = servos.joint(Joint::Left).deadband_qus;
+  const rig::JointPositions now{5984, 5984, 6400, 5984};
+  const auto plan = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 5984, 6100, 5984}, MovePolicy::Decisive),
+                             {0, 0, 1, 1});
+  ASSERT_TRUE(plan.then);
+  EXPECT_LT(plan.now[2], 6100 - deadband);
+  EXPECT_EQ((*plan.then)[2], 6100);
+  EXPECT_EQ(plan.approach[2], 1);
+  EXPECT_EQ(plan.now[3], 5984);  // the other eye did not move
+}
+
+TEST(MovePlanner, AnEyeMovingUpGoesStraightThereEvenBelowTheDeadband) {
+  const ServosConfig servos = defaultServos();
+  const rig::JointPositions now{5984, 5984, 6000, 5984};
+  for (MovePolicy policy : {MovePolicy::Decisive, MovePolicy::SendAsIs}) {
+    const auto plan = planMove(contextOf(servos), now,
+                               commandFor(servos, {5984, 5984, 6005, 5984}, policy), {0, 0, 1, 1});
+    EXPECT_FALSE(plan.then);
+    EXPECT_EQ(plan.now[2], 6005);
+    EXPECT_EQ(plan.approach[2], 1);
+  }
+}
+
+TEST(MovePlanner, AnEyeWhoseSideIsUnknownGoesBelowFirstForASmallRise) {
+  const ServosConfig servos = defaultServos();
+  const rig::JointPositions now{5984, 5984, 6000, 5984};
+  const auto plan = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 5984, 6005, 5984}, MovePolicy::SendAsIs));
+  ASSERT_TRUE(plan.then);
+  EXPECT_LT(plan.now[2], 6005 - servos.joint(Joint::Left).deadband_qus);
+  EXPECT_EQ(plan.approach[2], 1);
+  // A large rise arrives from below by itself.
+  const auto rise = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 5984, 6300, 5984}, MovePolicy::SendAsIs));
+  EXPECT_FALSE(rise.then);
+  EXPECT_EQ(rise.approach[2], 1);
+}
+
+TEST(MovePlanner, AnEyeAtItsLowerLimitArrivesFromAbove) {
+  const ServosConfig servos = defaultServos();
+  const int min = servos.joint(Joint::Right).min_qus;
+  const rig::JointPositions now{5984, 5984, 5984, min + 200};
+  const auto plan = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 5984, 5984, min + 3}, MovePolicy::Decisive),
+                             {0, 0, 1, 1});
+  EXPECT_FALSE(plan.then);
+  EXPECT_EQ(plan.now[3], min + 3);
+  EXPECT_EQ(plan.approach[3], -1);
 }
 
 TEST(MovePlanner, HoldIfSmallKeepsTheJointAndSaysSo) {
   const ServosConfig servos = defaultServos();
   const rig::JointPositions now{5984, 5984, 5984, 5984};
   const auto plan =
-      planMove(servos, now, commandFor(servos, {5990, 5984, 5984, 5984}, MovePolicy::HoldIfSmall));
+      planMove(contextOf(servos), now, commandFor(servos, {5990, 5984, 5984, 5984}, MovePolicy::HoldIfSmall));
   EXPECT_TRUE(plan.empty());
   EXPECT_TRUE(plan.below_deadband[0]);
 }
@@ -66,9 +128,9 @@ TEST(MovePlanner, SendAsIsSendsSmallStepsAndFlagsThem) {
   const ServosConfig servos = defaultServos();
   const rig::JointPositions now{5984, 5984, 5984, 5984};
   const auto plan =
-      planMove(servos, now, commandFor(servos, {5984, 5984, 5987, 5984}, MovePolicy::SendAsIs));
-  EXPECT_EQ(plan.now[2], 5987);
-  EXPECT_TRUE(plan.below_deadband[2]);
+      planMove(contextOf(servos), now, commandFor(servos, {5987, 5984, 5984, 5984}, MovePolicy::SendAsIs));
+  EXPECT_EQ(plan.now[0], 5987);
+  EXPECT_TRUE(plan.below_deadband[0]);
 }
 
 TEST(MovePlanner, NeverOutsideTheLimits) {
@@ -76,7 +138,7 @@ TEST(MovePlanner, NeverOutsideTheLimits) {
   const rig::JointPositions now{5984, 5984, 5984, 5984};
   ControlCommand command;
   command.angles = {80, -70, 60, -100};
-  const auto plan = planMove(servos, now, command);
+  const auto plan = planMove(contextOf(servos), now, command);
   for (Joint j : kAllJoints) {
     const int i = static_cast<int>(j);
     EXPECT_GE(plan.now[i], servos.joint(j).min_qus);
@@ -89,9 +151,9 @@ TEST(MovePlanner, ANonFiniteAngleHoldsItsJoint) {
   const ServosConfig servos = defaultServos();
   const rig::JointPositions now{5984, 5984, 6100, 5984};
   ControlCommand command;
-  command.angles = anglesOf(servos, {6200, 5984, 6100, 5984});
+  command.angles = contextOf(servos).anglesOf({6200, 5984, 6100, 5984});
   command.angles.left_deg = std::nan("");
-  const auto plan = planMove(servos, now, command);
+  const auto plan = planMove(contextOf(servos), now, command);
   EXPECT_EQ(plan.now[2], 6100);
   EXPECT_EQ(plan.now[0], 6200);
 }
@@ -100,8 +162,27 @@ TEST(MovePlanner, AnglesRoundTripThroughPositions) {
   const ServosConfig servos = defaultServos();
   const rig::JointPositions p{6100, 5800, 6500, 5400};
   ControlCommand command;
-  command.angles = anglesOf(servos, p);
-  EXPECT_EQ(planMove(servos, neutralPositions(servos), command).now, p);
+  command.angles = contextOf(servos).anglesOf(p);
+  const auto plan = planMove(contextOf(servos), neutralPositions(servos), command);
+  EXPECT_EQ(plan.then.value_or(plan.now), p);
+}
+
+// A calibrated joint is commanded in physical angles: the position that gives the wanted
+// physical angle, not the nominal one.
+TEST(MovePlanner, CalibratedJointsAreCommandedInPhysicalAngles) {
+  const ServosConfig servos = defaultServos();
+  geometry::HeadCalibration calibration;
+  calibration.joints[2] = {0.5, 1.02};  // left eye: +0.5 deg at neutral, 2 % more per degree
+  const ControlContext context = contextOf(servos, calibration);
+  ControlCommand command;
+  command.angles = context.anglesOf(neutralPositions(servos));
+  EXPECT_NEAR(command.angles.left_deg, 0.5, 1e-12);
+  command.angles.left_deg = 10.5;  // 10 physical degrees beyond neutral: 10 / 1.02 nominal
+  const auto plan = planMove(context, neutralPositions(servos), command);
+  const JointConfig& left = servos.joint(Joint::Left);
+  const int target = plan.then.value_or(plan.now)[2];
+  EXPECT_EQ(target, std::lround(left.neutral_qus + left.direction * 10.0 / 1.02 * left.qus_per_degree));
+  EXPECT_NEAR(context.angleOf(Joint::Left, target), 10.5, 0.5 / left.qus_per_degree * 1.02);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@ inline ControlContext defaultContext(double baseline_mm = 100) {
 
 inline std::optional<cv::Point2d> projectInto(const ControlContext& c, const geometry::HeadAngles& a,
                                               geometry::Eye eye, const cv::Vec3d& point) {
-  return c.camera.project(c.head.eyePose(a, eye).toLocal(point));
+  return c.camera(eye).project(c.head.eyePose(a, eye).toLocal(point));
 }
 
 // Both eyes' faces for a face centre at `point` (box 60 px, as a detector would report it).
@@ -26,7 +26,7 @@ inline vision::StereoFaces observe(const ControlContext& c, const geometry::Head
   vision::StereoFaces faces;
   for (int eye = 0; eye < 2; ++eye) {
     const auto p = projectInto(c, a, static_cast<geometry::Eye>(eye), point);
-    if (!p || p->x < 0 || p->y < 0 || p->x > c.camera.width() || p->y > c.camera.height()) continue;
+    if (!p || p->x < 0 || p->y < 0 || p->x > c.cameras[eye].width() || p->y > c.cameras[eye].height()) continue;
     vision::FaceMeasurement face;
     face.box = cv::Rect2d(p->x - box_px / 2, p->y - box_px / 2, box_px, box_px);
     face.centre = *p;

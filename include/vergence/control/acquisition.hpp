@@ -33,7 +33,7 @@ class Acquisition {
   int missingFrames() const { return missing_frames_; }
   static std::vector<SweepPose> sweepPattern();
   // The depths tried along one eye's ray, best guess first.
-  std::vector<double> rayDepths(const vision::FaceMeasurement& face,
+  std::vector<double> rayDepths(geometry::Eye eye, const vision::FaceMeasurement& face,
                                 std::optional<double> current_depth) const;
 
  private:

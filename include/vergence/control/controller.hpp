@@ -48,10 +48,11 @@ class Controller {
   virtual void setContext(const ControlContext& context) = 0;
 };
 
-// Both eyes see the face within the tolerance of their image centres.
-bool facesOnTarget(const vision::StereoFaces& faces, const geometry::CameraModel& camera,
-                   double tolerance_px);
-// The largest distance of either eye's face centre from the principal point (inf without both).
-double worstOffsetPx(const vision::StereoFaces& faces, const geometry::CameraModel& camera);
+// Both eyes see the face within the tolerance of their principal points.
+bool facesOnTarget(const vision::StereoFaces& faces,
+                   const std::array<geometry::CameraModel, 2>& cameras, double tolerance_px);
+// The largest distance of either eye's face centre from its principal point (inf without both).
+double worstOffsetPx(const vision::StereoFaces& faces,
+                     const std::array<geometry::CameraModel, 2>& cameras);
 
 }  // namespace vergence::control

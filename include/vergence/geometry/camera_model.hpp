@@ -39,6 +39,7 @@ class CameraModel {
   int height() const { return height_; }
   double hfovDeg() const;
   cv::Point2d centre() const { return {cx_, cy_}; }
+  const std::vector<double>& distortion() const { return distortion_; }
 
  private:
   int width_ = 0, height_ = 0;

@@ -2,6 +2,8 @@
 // midpoint (pan = tilt = 0), x right, y down, z forward, millimetres, angles in degrees.
 // Pan about y (positive to the head's right), then tilt about the panned x (positive up);
 // each eye at x = -b/2 (left) / +b/2 (right) turns about its own vertical axis, positive inward.
+// A real camera's optical centre usually sits ahead of its servo's axis (by a distance measured
+// with a ruler): it then lies on the optical axis, `optical_centre_ahead_mm` from the axis.
 #pragma once
 
 #include <optional>
@@ -29,8 +31,10 @@ cv::Matx33d rotationAboutX(double angle_rad);
 
 class HeadKinematics {
  public:
-  explicit HeadKinematics(double baseline_mm) : baseline_mm_(baseline_mm) {}
+  explicit HeadKinematics(double baseline_mm, double optical_centre_ahead_mm = 0)
+      : baseline_mm_(baseline_mm), ahead_mm_(optical_centre_ahead_mm) {}
   double baselineMm() const { return baseline_mm_; }
+  double opticalCentreAheadMm() const { return ahead_mm_; }
 
   // The head frame (pan and tilt applied, vergence not) in the base frame.
   Pose headPose(const HeadAngles& angles) const;
@@ -52,6 +56,7 @@ class HeadKinematics {
 
  private:
   double baseline_mm_;
+  double ahead_mm_;
 };
 
 }  // namespace vergence::geometry

@@ -16,9 +16,10 @@ namespace vergence::sim {
 
 class SceneRenderer {
  public:
-  // `eyes`: the true intrinsics of the left and right camera (the error profile's FoV).
+  // `eyes`: the true cameras (the error profile's FoV, principal point, distortion);
+  // `optical_centre_ahead_mm`: where the true optical centres sit ahead of their axes.
   SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
-                std::array<geometry::CameraModel, 2> eyes);
+                std::array<geometry::CameraModel, 2> eyes, double optical_centre_ahead_mm = 0);
 
   // BGR 8 bit at the eye's size, before any sensor effects (noise, blur).
   cv::Mat render(const geometry::HeadAngles& physical, geometry::Eye eye,
@@ -42,6 +43,11 @@ class SceneRenderer {
   FaceBillboard face_;
   geometry::HeadKinematics head_;
   std::array<geometry::CameraModel, 2> eyes_;
+  // Per eye, for a lens with distortion: the pinhole camera drawn first (the same intrinsics
+  // on a canvas with a margin, since a barrel lens sees beyond the pinhole's frame) and where
+  // each output pixel looks in it (OpenCV remap maps, pixel centres). Empty for a pinhole lens.
+  std::array<std::optional<geometry::CameraModel>, 2> pinhole_;
+  std::array<cv::Mat, 2> distort_x_, distort_y_;
 };
 
 }  // namespace vergence::sim
