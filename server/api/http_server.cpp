@@ -176,6 +176,7 @@ void HttpServer::configure(Services& services) {
     return access_->check(req, res);
   });
   registerControlRoutes(router_, services);
+  registerCalibrationRoutes(router_, services);
   registerConfigRoutes(router_, services);
   registerHealthRoutes(router_, services);
   registerSimRoutes(router_, services);

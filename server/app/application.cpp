@@ -3,6 +3,7 @@
 
 #include "vergence/api/static_files.hpp"
 #include "vergence/app/rig_factory.hpp"
+#include "vergence/calibration/calibration_json.hpp"
 #include "vergence/rig/on_exit.hpp"
 
 namespace vergence::app {
@@ -16,32 +17,26 @@ Application::Application(const Config& config, std::unique_ptr<rig::Rig> rig)
                                                    rig_->cameras().width(), rig_->cameras().height())),
       sinks_({&hub_, recorder_.get()}),
       loop_(std::make_unique<loop::ControlLoop>(config_, *rig_, &sinks_)),
+      calibration_(std::make_unique<calibration::CalibrationService>(config_, *loop_, *rig_, hub_)),
       shared_config_(config_),
       stream_clients_(config_.http.max_stream_clients),
       event_clients_(api::kMaxEventClients) {
   experiments_ = std::make_unique<experiment::ExperimentManager>(*loop_, *rig_, config_);
-  // The calibration in session.json: today the configuration's camera calibration. The
-  // calibration area replaces this source with the parameters it has fitted.
+  // The calibration in session.json: what the head runs with (fitted, or nominal when none).
   recorder_->setCalibrationSource([this]() -> nlohmann::json {
-    const Config config = shared_config_.get();
-    const auto camera = [](const std::optional<CameraCalibration>& c) -> nlohmann::json {
-      if (!c) return nullptr;
-      return {{"fx", c->fx}, {"fy", c->fy}, {"cx", c->cx}, {"cy", c->cy}, {"distortion", c->distortion}};
-    };
-    if (!config.cameras.left_calibration && !config.cameras.right_calibration) return nullptr;
-    return {{"source", "configuration"},
-            {"cameras", {{"left", camera(config.cameras.left_calibration)},
-                         {"right", camera(config.cameras.right_calibration)}}}};
+    return {{"fitted_at", calibration_->describe().value("fitted_at", nlohmann::json())},
+            {"calibration", calibration::toJson(calibration_->current())}};
   });
   services_ = std::make_unique<api::Services>(api::Services{
-      *loop_, hub_, *rig_, shared_config_, stream_clients_, event_clients_, requests_,
-      *experiments_, api::findWebRoot(config_.http.web_root), *recorder_});
+      *loop_, *calibration_, hub_, *rig_, shared_config_, stream_clients_, event_clients_,
+      requests_, *experiments_, api::findWebRoot(config_.http.web_root), *recorder_});
   http_ = std::make_unique<api::HttpServer>(*services_, config_.http);
 }
 
 Application::~Application() { stop(); }
 
 int Application::start() {
+  calibration_->load();  // before the first cycle: the head starts calibrated
   loop_->start();
   running_ = true;
   try {

@@ -323,11 +323,17 @@ Config configFromJson(const json& document) {
   if (const json* v = r.object("rig")) {
     JsonReader rr(*v, "rig");
     rr.number("baseline_mm", config.rig.baseline_mm, 1, 10000);
+    rr.number("optical_centre_ahead_mm", config.rig.optical_centre_ahead_mm, -200, 200);
     rr.finish();
   }
   if (const json* v = r.object("control")) readControl(JsonReader(*v, "control"), config.control);
   if (const json* v = r.object("detector")) readDetector(JsonReader(*v, "detector"), config.detector);
   if (const json* v = r.object("sim")) readSim(JsonReader(*v, "sim"), config.sim);
+  if (const json* v = r.object("calibration")) {
+    JsonReader cr(*v, "calibration");
+    cr.string("file", config.calibration.file, true);
+    cr.finish();
+  }
   if (const json* v = r.object("state")) {
     JsonReader sr(*v, "state");
     sr.string("dir", config.state.dir);
@@ -428,7 +434,8 @@ json configToJson(const Config& c) {
                   {"on_exit", kOnExit[static_cast<int>(c.servos.on_exit)]},
                   {"read_timeout_ms", c.servos.read_timeout_ms},
                   {"joints", joints}}},
-      {"rig", {{"baseline_mm", c.rig.baseline_mm}}},
+      {"rig", {{"baseline_mm", c.rig.baseline_mm},
+               {"optical_centre_ahead_mm", c.rig.optical_centre_ahead_mm}}},
       {"control", {{"mode", c.control.mode},
                    {"geometric_trigger", kTriggers[static_cast<int>(c.control.geometric_trigger)]},
                    {"gradual_gain_qus_per_px", c.control.gradual_gain_qus_per_px},
@@ -452,6 +459,7 @@ json configToJson(const Config& c) {
                       {"queue_frames", c.recordings.queue_frames},
                       {"replay_realtime", c.recordings.replay_realtime},
                       {"replay_loop", c.recordings.replay_loop}}},
+      {"calibration", {{"file", c.calibration.file}}},
   };
 }
 

@@ -2,7 +2,9 @@
 #include "vergence/loop/control_loop.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <functional>
 #include <mutex>
@@ -108,6 +110,11 @@ class ControlLoop::Impl {
     if (feed_.hasSubscribers()) {
       feed_.publish({cycle_.status(), std::min(frame->left.timestamp_s, frame->right.timestamp_s)});
     }
+    {
+      std::lock_guard lock(status_mutex_);
+      ++cycles_;
+    }
+    status_changed_.notify_all();
     return true;
   }
 
@@ -123,6 +130,10 @@ class ControlLoop::Impl {
   RuntimeParameters parameters_;
   std::mutex step_mutex_;  // one cycle at a time, whoever runs it
   StatusFeed feed_;
+  std::mutex status_mutex_;  // with status_changed_: readers waiting for the next cycle
+  std::condition_variable status_changed_;
+  std::uint64_t cycles_ = 0;
+  std::atomic<bool> running_{false};
   std::jthread thread_;
 };
 
@@ -133,6 +144,7 @@ ControlLoop::~ControlLoop() { stop(); }
 
 void ControlLoop::start() {
   if (impl_->thread_.joinable()) return;
+  impl_->running_ = true;
   impl_->thread_ = std::jthread([this](std::stop_token stop) {
     while (!stop.stop_requested()) {
       // A source that is down returns after its timeout; the loop keeps going regardless.
@@ -145,6 +157,60 @@ void ControlLoop::stop() {
   if (!impl_->thread_.joinable()) return;
   impl_->thread_.request_stop();
   impl_->thread_.join();
+  impl_->running_ = false;
+  impl_->status_changed_.notify_all();
+}
+
+bool ControlLoop::running() const { return impl_->running_; }
+
+std::uint64_t ControlLoop::cycles() const {
+  std::lock_guard lock(impl_->status_mutex_);
+  return impl_->cycles_;
+}
+
+bool ControlLoop::nextCycle(std::uint64_t after_cycle, double timeout_s) {
+  if (!running()) {
+    const double fps = std::max(1.0, impl_->cycle_.framesPerSecond());
+    const int attempts = std::max(1, static_cast<int>(std::ceil(timeout_s * fps)));
+    for (int i = 0; i < attempts; ++i) {
+      if (step(1.0) && cycles() > after_cycle) return true;
+    }
+    return cycles() > after_cycle;
+  }
+  std::unique_lock lock(impl_->status_mutex_);
+  return impl_->status_changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] {
+    return impl_->cycles_ > after_cycle || !running();
+  }) && impl_->cycles_ > after_cycle;
+}
+
+std::optional<LoopStatus> ControlLoop::nextStatus(std::uint64_t after_frame, double timeout_s) {
+  if (!running()) {
+    // Nobody else runs the loop: run it here, a frame at a time, for up to timeout_s of frames.
+    const double fps = std::max(1.0, impl_->cycle_.framesPerSecond());
+    const int attempts = std::max(1, static_cast<int>(std::ceil(timeout_s * fps)));
+    for (int i = 0; i < attempts; ++i) {
+      step(1.0);
+      LoopStatus s = status();
+      if (s.frame > after_frame) return s;
+    }
+    return std::nullopt;
+  }
+  std::unique_lock lock(impl_->status_mutex_);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (true) {
+    LoopStatus s = status();
+    if (s.frame > after_frame) return s;
+    if (!running()) return std::nullopt;
+    if (impl_->status_changed_.wait_until(lock, deadline) == std::cv_status::timeout) {
+      s = status();
+      if (s.frame > after_frame) return s;
+      return std::nullopt;
+    }
+  }
+}
+
+void ControlLoop::setCalibration(const geometry::HeadCalibration& calibration) {
+  impl_->enqueue([calibration](LoopCycle& cycle) { cycle.setCalibration(calibration); });
 }
 
 bool ControlLoop::step(double timeout_s) { return impl_->step(timeout_s); }

@@ -35,12 +35,8 @@ LoopCycle::LoopCycle(const Config& config, rig::Rig& rig, FrameSink* sink)
       width_(rig.cameras().width()),
       height_(rig.cameras().height()) {
   if (!controller_) controller_ = control::makeController("manual", context_);
-  // The camera pair decides the image size; the model follows it.
-  context_.camera = config.cameras.left_calibration
-                        ? geometry::CameraModel::fromCalibration(width_, height_,
-                                                                 *config.cameras.left_calibration)
-                        : geometry::CameraModel::fromFov(width_, height_, config.cameras.hfov_deg);
-  controller_->setContext(context_);
+  // The camera pair decides the image size; the models follow it.
+  rebuildContext();
   status_.mode = controller_->name();
 }
 
@@ -59,8 +55,16 @@ void LoopCycle::ensureStarted() {
   targets_ = rig_.servos().lastTargets();
 }
 
-geometry::HeadAngles LoopCycle::angles() const {
-  return control::anglesOf(config_.servos, targets_);
+geometry::HeadAngles LoopCycle::angles() const { return context_.anglesOf(targets_); }
+
+void LoopCycle::rebuildContext() {
+  context_ = control::ControlContext::fromConfig(config_, width_, height_, calibration_);
+  controller_->setContext(context_);
+}
+
+void LoopCycle::setCalibration(const geometry::HeadCalibration& calibration) {
+  calibration_ = calibration;
+  rebuildContext();
 }
 
 std::optional<rig::StereoFrame> LoopCycle::waitFrame(double timeout_s) {
@@ -73,6 +77,7 @@ void LoopCycle::send(const rig::JointPositions& targets) {
     if (targets[i] != targets_[i]) ++joints_[i].moves;
   }
   rig_.servos().setTargets(targets);
+  last_command_s_ = rig_.clock().now();
   // The controller clamps too; what it sent is what the head will do.
   targets_ = rig_.servos().lastTargets();
   settle_.commanded(targets_, rig_.clock().now());
@@ -83,12 +88,15 @@ void LoopCycle::send(const rig::JointPositions& targets) {
 void LoopCycle::commandAngles(const geometry::HeadAngles& angles) {
   control::ControlCommand command;
   command.angles = angles;
-  const control::MovePlan plan = control::planMove(config_.servos, targets_, command);
+  const control::MovePlan plan = control::planMove(context_, targets_, command, approach_);
   for (int i = 0; i < 4; ++i) {
     joints_[i].at_limit = plan.at_limit[i];
     joints_[i].below_deadband = plan.below_deadband[i];
   }
-  if (!plan.empty()) send(plan.now);
+  if (plan.empty()) return;
+  send(plan.now);
+  pending_return_ = plan.then;
+  approach_ = plan.approach;
 }
 
 void LoopCycle::setMode(const std::string& mode) {
@@ -139,7 +147,7 @@ void LoopCycle::lookAtPixel(geometry::Eye eye, cv::Point2d pixel, std::optional<
     depth = fixation->depth_mm;
   }
   const auto point =
-      context_.head.pointOnRayAtDepth(now, eye, context_.camera.pixelToRay(pixel), depth);
+      context_.head.pointOnRayAtDepth(now, eye, context_.camera(eye).pixelToRay(pixel), depth);
   if (point) lookAt(*point);
 }
 
@@ -159,14 +167,9 @@ void LoopCycle::setParameters(double baseline_mm, double hfov_deg, const Control
   config_.cameras.hfov_deg = hfov_deg;
   config_.control = control;
   config_.detector = detector;
-  context_.control = control;
-  context_.head = geometry::HeadKinematics(baseline_mm);
-  if (!config_.cameras.left_calibration) {
-    context_.camera = geometry::CameraModel::fromFov(width_, height_, hfov_deg);
-  }
   settle_.setMargin(control.settle_margin_s);
   if (control.mode != old_mode) setMode(control.mode);
-  controller_->setContext(context_);
+  rebuildContext();
   if (detector_changed) finder_ = vision::StereoFaceFinder(detector, control.lost_after_frames);
 }
 
@@ -179,8 +182,8 @@ void LoopCycle::shiftTracks(const vision::StereoFaces& faces, const geometry::He
     if (!faces.eyes[eye]) continue;
     const auto& face = *faces.eyes[eye];
     double depth = depth_ ? depth_->depth_mm
-                          : context_.camera.fx() * control::Acquisition::kFaceWidthMm /
-                                std::max(1.0, face.box.width);
+                          : context_.camera(static_cast<geometry::Eye>(eye)).fx() *
+                                control::Acquisition::kFaceWidthMm / std::max(1.0, face.box.width);
     const auto shift = control::imageShift(context_, static_cast<geometry::Eye>(eye),
                                            face.centre, depth, from, to);
     if (!shift) continue;
@@ -192,7 +195,7 @@ void LoopCycle::shiftTracks(const vision::StereoFaces& faces, const geometry::He
 }
 
 void LoopCycle::apply(const control::ControlCommand& command, const vision::StereoFaces& faces) {
-  const control::MovePlan plan = control::planMove(config_.servos, targets_, command);
+  const control::MovePlan plan = control::planMove(context_, targets_, command, approach_);
   for (int i = 0; i < 4; ++i) {
     joints_[i].at_limit = plan.at_limit[i];
     joints_[i].below_deadband = plan.below_deadband[i];
@@ -201,7 +204,8 @@ void LoopCycle::apply(const control::ControlCommand& command, const vision::Ster
   const geometry::HeadAngles from = angles();
   send(plan.now);
   pending_return_ = plan.then;
-  shiftTracks(faces, from, control::anglesOf(config_.servos, plan.then.value_or(plan.now)));
+  approach_ = plan.approach;
+  shiftTracks(faces, from, context_.anglesOf(plan.then.value_or(plan.now)));
   if (command.fixation) ++fixations_;
   last_command_ = command.reason;
 }
@@ -233,7 +237,7 @@ void LoopCycle::updateTarget(const vision::StereoFaces& faces) {
 }
 
 void LoopCycle::process(const rig::StereoFrame& frame) {
-  ++frame_;
+  ++received_;
   const double exposure = std::min(frame.left.timestamp_s, frame.right.timestamp_s);
   if (last_frame_time_ >= 0 && exposure > last_frame_time_) {
     const double hz = 1.0 / (exposure - last_frame_time_);
@@ -255,12 +259,13 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     return;
   }
   ++processed_;
+  ++frame_;  // the contract's `frame`: stereo frames measured, so "three new frames" are three
   const vision::StereoFaces faces = finder_.find(frame);
   detect_ms_ = faces.detect_ms;
   for (int eye = 0; eye < 2; ++eye) faces_[eye] = toFaceBox(faces.eyes[eye]);
   updateTarget(faces);
   measureDepth(faces, exposure);
-  converged_ = control::facesOnTarget(faces, context_.camera, config_.control.converge_tolerance_px);
+  converged_ = control::facesOnTarget(faces, context_.cameras, config_.control.converge_tolerance_px);
   control::HeadState head{angles(), rig_.clock().now(), depth_mean_mm_};
   if (auto command = controller_->update(faces, head)) apply(*command, faces);
   latency_ms_ = 1000.0 * std::max(0.0, rig_.clock().now() - frame.left.timestamp_s);
@@ -307,6 +312,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
     s.servos[i] = joints_[i];
     s.servos[i].position_qus = targets_[i];
     s.servos[i].angle_deg = geometry::positionToAngle(config_.servos.joint(joint), targets_[i]);
+    s.servos[i].calibrated_angle_deg = context_.angleOf(joint, targets_[i]);
   }
   s.faces = faces_;
   s.target = target_;
@@ -315,8 +321,10 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.detect_ms = detect_ms_;
   s.frames_skipped_settling = skipped_;
   s.frames_processed = processed_;
+  s.frames_received = received_;
   s.fixations = fixations_;
   s.last_command = last_command_;
+  s.last_command_s = last_command_s_;
   s.cameras = rig_.cameras().status();
   s.frames_dropped = s.cameras.left.dropped + s.cameras.right.dropped;
   s.servo_controller = rig_.servos().status();

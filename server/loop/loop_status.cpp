@@ -44,6 +44,7 @@ nlohmann::json toJson(const LoopStatus& s) {
   for (Joint joint : kAllJoints) {
     const JointStatus& j = s.servos[static_cast<int>(joint)];
     servos[jointName(joint)] = {{"position_qus", j.position_qus}, {"angle_deg", j.angle_deg},
+                                {"calibrated_angle_deg", j.calibrated_angle_deg},
                                 {"at_limit", j.at_limit},         {"below_deadband", j.below_deadband},
                                 {"moves", j.moves}};
   }
@@ -69,9 +70,11 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"detect_ms", s.detect_ms},
       {"frames_skipped_settling", s.frames_skipped_settling},
       {"frames_processed", s.frames_processed},
+      {"frames_received", s.frames_received},
       {"frames_dropped", s.frames_dropped},
       {"fixations", s.fixations},
       {"last_command", s.last_command},
+      {"last_command_s", s.last_command_s},
       {"match_score", orNull(s.match_score)},
       {"cameras",
        {{"left", cameraJson(s.cameras.left)},

@@ -8,6 +8,8 @@ namespace vergence::api {
 
 // status, mode, recenter, jog, look, fixate, depth history
 void registerControlRoutes(Router& router, Services& services);
+// /api/calibration (samples, solve, parameters, back to nominal)
+void registerCalibrationRoutes(Router& router, Services& services);
 // GET / PATCH /api/config
 void registerConfigRoutes(Router& router, Services& services);
 // /api/health and /metrics

@@ -9,6 +9,7 @@
 #include "vergence/api/request_counters.hpp"
 #include "vergence/api/shared_config.hpp"
 #include "vergence/experiment/experiment_manager.hpp"
+#include "vergence/calibration/calibration_service.hpp"
 #include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
 #include "vergence/record/recorder.hpp"
@@ -18,6 +19,7 @@ namespace vergence::api {
 
 struct Services {
   loop::ControlLoop& loop;
+  calibration::CalibrationService& calibration;
   hub::FrameHub& hub;
   rig::Rig& rig;
   SharedConfig& config;

@@ -11,6 +11,7 @@
 #include "vergence/api/request_counters.hpp"
 #include "vergence/api/services.hpp"
 #include "vergence/api/shared_config.hpp"
+#include "vergence/calibration/calibration_service.hpp"
 #include "vergence/config/config.hpp"
 #include "vergence/experiment/experiment_manager.hpp"
 #include "vergence/hub/frame_hub.hpp"
@@ -38,6 +39,7 @@ class Application {
   int port() const { return http_->port(); }
   std::string url() const;
   loop::ControlLoop& loop() { return *loop_; }
+  calibration::CalibrationService& calibration() { return *calibration_; }
   hub::FrameHub& hub() { return hub_; }
   record::Recorder& recorder() { return *recorder_; }
   rig::Rig& rig() { return *rig_; }
@@ -53,6 +55,7 @@ class Application {
   loop::FrameTee sinks_;
   std::unique_ptr<loop::ControlLoop> loop_;
   std::unique_ptr<experiment::ExperimentManager> experiments_;
+  std::unique_ptr<calibration::CalibrationService> calibration_;
   api::SharedConfig shared_config_;
   api::ClientLimiter stream_clients_;
   api::ClientLimiter event_clients_;

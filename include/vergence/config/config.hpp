@@ -91,6 +91,9 @@ ServosConfig defaultServos();
 
 struct RigConfig {
   double baseline_mm = 100.0;
+  // How far each camera's optical centre sits ahead of its vergence servo's axis (a ruler
+  // reading; the contract's head has 0).
+  double optical_centre_ahead_mm = 0.0;
 };
 
 enum class GeometricTrigger { Continuous, OnCommand };
@@ -163,6 +166,10 @@ struct RecordingsConfig {
 inline constexpr const char* kReplayPrefix = "replay:";
 std::optional<std::string> replayFolder(const std::string& source);
 
+struct CalibrationConfig {
+  std::string file;  // empty: <state.dir>/calibration.json
+};
+
 struct Config {
   HttpConfig http;
   CamerasConfig cameras;
@@ -173,6 +180,7 @@ struct Config {
   SimConfig sim;
   StateConfig state;
   RecordingsConfig recordings;
+  CalibrationConfig calibration;
 
   bool simulatedServos() const { return servos.device == "sim"; }
   bool simulatedCameras() const { return cameras.left == "sim" || cameras.right == "sim"; }

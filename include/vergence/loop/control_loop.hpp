@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "vergence/config/config.hpp"
+#include "vergence/geometry/head_calibration.hpp"
 #include "vergence/geometry/head_kinematics.hpp"
 #include "vergence/loop/frame_sink.hpp"
 #include "vergence/loop/loop_status.hpp"
@@ -56,6 +57,16 @@ class ControlLoop {
   // Every later cycle's status in order, from whichever thread runs the cycles: how a reader
   // (an experiment) follows the live loop without stepping it. `capacity` bounds the backlog.
   std::shared_ptr<StatusSubscription> subscribe(std::size_t capacity = 256);
+  // The status after the next processed stereo frame (frame > `after_frame`): waits for the
+  // loop's thread when it runs, or steps the loop itself when it does not (stepped simulation,
+  // tools). nullopt after `timeout_s` without one (seconds of the rig's clock).
+  std::optional<LoopStatus> nextStatus(std::uint64_t after_frame, double timeout_s);
+  bool running() const;
+  // Cycles run so far (every stereo frame taken, processed or skipped while settling), and a
+  // wait for the next one: on the loop's thread, or by stepping (as nextStatus). False after
+  // `timeout_s` without one.
+  std::uint64_t cycles() const;
+  bool nextCycle(std::uint64_t after_cycle, double timeout_s);
   std::vector<DepthSample> depthHistory() const;
   static std::vector<std::string> modes();
 
@@ -67,6 +78,8 @@ class ControlLoop {
   CommandResult lookAtPixel(geometry::Eye eye, cv::Point2d pixel, std::optional<double> depth_mm);
   CommandResult fixate();  // one geometric fixation (the seed's space key)
   CommandResult setRuntimeParameters(const RuntimeParameters& parameters);
+  // What calibration learnt, applied from the next cycle in every mode (empty: nominal).
+  void setCalibration(const geometry::HeadCalibration& calibration);
   RuntimeParameters runtimeParameters() const;
 
  private:

@@ -14,7 +14,9 @@
 #include "vergence/control/control_context.hpp"
 #include "vergence/control/controller.hpp"
 #include "vergence/control/depth_estimator.hpp"
+#include "vergence/control/move_planner.hpp"
 #include "vergence/control/settle_model.hpp"
+#include "vergence/geometry/head_calibration.hpp"
 #include "vergence/loop/frame_sink.hpp"
 #include "vergence/loop/loop_status.hpp"
 #include "vergence/rig/rig.hpp"
@@ -39,15 +41,19 @@ class LoopCycle {
   void lookAt(const cv::Vec3d& point_mm);
   void lookAtPixel(geometry::Eye eye, cv::Point2d pixel, std::optional<double> depth_mm);
   void requestFixation();
+  // Applies what calibration learnt (empty: the configuration's nominal head) from now on.
+  void setCalibration(const geometry::HeadCalibration& calibration);
   void setParameters(double baseline_mm, double hfov_deg, const ControlConfig& control,
                      const DetectorConfig& detector);
 
   bool insideImage(cv::Point2d pixel) const;
+  double framesPerSecond() const { return config_.cameras.fps; }
   LoopStatus status() const;
   std::vector<DepthSample> depthHistory() const;
 
  private:
   void ensureStarted();
+  void rebuildContext();
   void send(const rig::JointPositions& targets);
   void commandAngles(const geometry::HeadAngles& angles);
   void apply(const control::ControlCommand& command, const vision::StereoFaces& faces);
@@ -61,6 +67,7 @@ class LoopCycle {
   Config config_;
   rig::Rig& rig_;
   FrameSink* sink_;
+  geometry::HeadCalibration calibration_;
   control::ControlContext context_;
   std::unique_ptr<control::Controller> controller_;
   vision::StereoFaceFinder finder_;
@@ -70,6 +77,7 @@ class LoopCycle {
   bool started_ = false;
   rig::JointPositions targets_{};
   std::optional<rig::JointPositions> pending_return_;  // the second half of an overshoot
+  control::Approach approach_{};  // the side each horn last arrived from (move_planner.hpp)
   std::array<std::optional<FaceBox>, 2> faces_;
   std::vector<double> readings_;          // depth readings since the last move
   std::optional<control::DepthReading> depth_;
@@ -82,12 +90,14 @@ class LoopCycle {
   double loop_hz_ = 0;
   double latency_ms_ = 0;
   double detect_ms_ = 0;
-  std::uint64_t frame_ = 0;
+  std::uint64_t frame_ = 0;     // processed stereo frames (the contract's `frame`)
+  std::uint64_t received_ = 0;
   std::uint64_t skipped_ = 0;
   std::uint64_t processed_ = 0;
   std::uint64_t fixations_ = 0;
   std::array<JointStatus, 4> joints_{};
   std::string last_command_;
+  double last_command_s_ = 0;
 
   mutable std::mutex status_mutex_;
   LoopStatus status_;

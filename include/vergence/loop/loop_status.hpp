@@ -19,7 +19,8 @@ namespace vergence::loop {
 
 struct JointStatus {
   int position_qus = 0;     // commanded target
-  double angle_deg = 0;
+  double angle_deg = 0;     // the contract's nominal angle of that target
+  double calibrated_angle_deg = 0;  // the physical angle calibration says it gives
   bool at_limit = false;    // the controller asked for more than the limits allow
   bool below_deadband = false;  // the last correction was smaller than the deadband
   std::uint64_t moves = 0;      // commands that changed this joint's target
@@ -48,10 +49,12 @@ struct LoopStatus {
   double latency_ms = 0;             // capture to command, last cycle
   double detect_ms = 0;              // both eyes, last cycle
   std::uint64_t frames_skipped_settling = 0;
-  std::uint64_t frames_processed = 0;  // searched and controlled (frame counts these and the skipped)
+  std::uint64_t frames_processed = 0;  // searched and controlled (what `frame` counts)
+  std::uint64_t frames_received = 0;   // every stereo frame, skipped ones included
   std::uint64_t frames_dropped = 0;
   std::uint64_t fixations = 0;       // geometric commands issued
   std::string last_command;          // fixate | step | ray search | sweep | jog | look | recenter
+  double last_command_s = 0;         // when targets were last sent (rig clock)
   std::optional<double> match_score; // stereo patch correlation when disparity was refined
   rig::StereoCameraStatus cameras;
   rig::ServoControllerStatus servo_controller;

@@ -1,0 +1,56 @@
+// Takes one calibration sample: makes sure the head is fixated on the face (waiting for the
+// loop to converge, at most a timeout), then averages the face point of each eye over a few
+// frames at rest with the servos unchanged. Works on a loop that runs on its own thread (the
+// server) and on one stepped by the caller (tools and tests) alike.
+#pragma once
+
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "vergence/calibration/calibration_sample.hpp"
+#include "vergence/control/control_context.hpp"
+#include "vergence/loop/control_loop.hpp"
+
+namespace vergence::calibration {
+
+// Why a sample could not be taken; `status` is the HTTP answer the contract gives it.
+class SampleError : public std::runtime_error {
+ public:
+  SampleError(int status, std::string error, const std::string& detail)
+      : std::runtime_error(detail), status_(status), error_(std::move(error)) {}
+  int status() const { return status_; }
+  const std::string& error() const { return error_; }
+
+ private:
+  int status_;
+  std::string error_;
+};
+
+struct SamplerOptions {
+  double timeout_s = 20.0;   // the contract's limit for converging
+  double no_face_s = 3.0;    // no face in either eye this long: nothing to calibrate on
+  int settled_frames = 2;    // converged frames with unchanged servos before averaging starts
+  int average_frames = 8;    // frames averaged into the sample
+  // After the fixation, the head turned this far either way with the eyes on the same spot:
+  // the eyes then point asymmetrically at the same distance, which tells their scales apart
+  // from the vergence alone (0: none).
+  double pan_step_deg = 6.0;
+};
+
+// Progress, for the caller that shows it: a short text.
+using SampleProgress = std::function<void(const std::string&)>;
+
+// Throws SampleError: 409 (manual mode; no face in view), 504 (did not converge in time).
+CalibrationSample takeSample(loop::ControlLoop& loop, const cv::Vec3d& point_mm, bool straight_ahead,
+                             const SamplerOptions& options = {}, const SampleProgress& progress = {});
+
+// After takeSample: the pan steps of options.pan_step_deg (in manual mode, restored after),
+// each a sample of the same face point. `nominal`: the configuration's head (its cameras steer
+// the eyes back onto the face). Throws SampleError.
+std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const control::ControlContext& nominal,
+                                            const CalibrationSample& main, const SamplerOptions& options = {},
+                                            const SampleProgress& progress = {});
+
+}  // namespace vergence::calibration

@@ -1,0 +1,293 @@
+// Samples, fit, file and the loop's calibration, kept together.
+#include "vergence/calibration/calibration_service.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "vergence/calibration/calibration_json.hpp"
+#include "vergence/calibration/frame_tap.hpp"
+#include "vergence/calibration/rotation_check.hpp"
+
+namespace vergence::calibration {
+
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr int kFormat = 1;
+
+std::string utcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return text;
+}
+
+std::string calibrationFile(const Config& config) {
+  if (!config.calibration.file.empty()) return config.calibration.file;
+  return (fs::path(config.state.dir) / "calibration.json").string();
+}
+
+}  // namespace
+
+CalibrationService::CalibrationService(const Config& config, loop::ControlLoop& loop, rig::Rig& rig,
+                                       const hub::FrameHub& hub)
+    : config_(config),
+      loop_(loop),
+      rig_(rig),
+      file_(calibrationFile(config)),
+      width_(rig.cameras().width()),
+      height_(rig.cameras().height()),
+      hub_(hub) {}
+
+CalibrationService::~CalibrationService() {
+  if (job_thread_.joinable()) job_thread_.join();
+}
+
+std::vector<std::string> CalibrationService::procedures() { return {"rotation"}; }
+
+json CalibrationService::startProcedure(const std::string& procedure) {
+  const auto names = procedures();
+  if (std::find(names.begin(), names.end(), procedure) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown procedure \"" + procedure + "\" (" + list + ")");
+  }
+  if (sampling_.exchange(true)) throw Busy("a calibration sample or procedure is running already");
+  std::lock_guard lock(mutex_);
+  if (job_thread_.joinable()) job_thread_.join();
+  job_ = Job{procedure, "running", 0, "starting", nullptr, utcNow(), ""};
+  job_thread_ = std::jthread([this, procedure] { runProcedure(procedure); });
+  return {{"procedure", procedure}, {"state", "running"}, {"started_at", job_.started_at}};
+}
+
+json CalibrationService::waitProcedure() {
+  std::jthread thread;
+  {
+    std::lock_guard lock(mutex_);
+    thread = std::move(job_thread_);
+  }
+  if (thread.joinable()) thread.join();
+  std::lock_guard lock(mutex_);
+  return {{"procedure", job_.procedure}, {"state", job_.state}, {"message", job_.message},
+          {"result", job_.result}};
+}
+
+void CalibrationService::runProcedure(const std::string& procedure) {
+  json result;
+  std::string state = "done", message = "done";
+  try {
+    if (procedure == "rotation") result = rotation();
+  } catch (const std::exception& e) {
+    state = "failed";
+    message = e.what();
+  }
+  {
+    std::lock_guard lock(mutex_);
+    job_.state = state;
+    job_.message = message;
+    job_.progress = 1;
+    job_.result = result;
+    job_.finished_at = utcNow();
+    if (state == "done") {
+      procedures_[procedure] = result;
+      procedures_[procedure]["measured_at"] = job_.finished_at;
+      try {
+        saveLocked();
+      } catch (const std::exception& e) {
+        job_.message = std::string("measured, but not saved: ") + e.what();
+      }
+    }
+  }
+  sampling_ = false;
+}
+
+json CalibrationService::rotation() {
+  FrameTap tap(loop_, hub_);
+  const RotationMeasurements m = measureRotation(tap, {}, [this](double fraction, const std::string& what) {
+    std::lock_guard lock(mutex_);
+    job_.progress = fraction;
+    job_.message = what;
+  });
+  control::ControlContext context = nominalContext();
+  {
+    std::lock_guard lock(mutex_);
+    context.joints = calibration_.joints;  // the scales, when the known distances gave them
+  }
+  const RotationReport report = analyseRotation(m, context);
+  json j = toJson(m, report);
+  j["scales_from"] = fit_ ? "the known-distance fit" : "nominal (fit the known distances for a true fx)";
+  return j;
+}
+
+control::ControlContext CalibrationService::nominalContext() const {
+  return control::ControlContext::fromConfig(config_, width_, height_);
+}
+
+void CalibrationService::load() {
+  std::lock_guard lock(mutex_);
+  std::error_code ec;
+  if (!fs::exists(file_, ec)) return;
+  try {
+    std::ifstream in(file_);
+    if (!in) throw std::runtime_error("cannot be read");
+    const json document = json::parse(in);
+    if (document.value("format", 0) != kFormat) {
+      throw std::runtime_error("format " + std::to_string(document.value("format", 0)) +
+                               " is not " + std::to_string(kFormat));
+    }
+    const json& made = document.at("made_for");
+    const int w = made.at("width").get<int>(), h = made.at("height").get<int>();
+    const double b = made.at("baseline_mm").get<double>();
+    if (w != width_ || h != height_ || std::abs(b - config_.rig.baseline_mm) > 1e-6) {
+      throw std::runtime_error("it was made for " + std::to_string(w) + "x" + std::to_string(h) +
+                               " frames and a " + json(b).dump() + " mm baseline; this head has " +
+                               std::to_string(width_) + "x" + std::to_string(height_) + " and " +
+                               json(config_.rig.baseline_mm).dump() +
+                               " mm: calibrate again (DELETE /api/calibration, then new samples)");
+    }
+    std::vector<CalibrationSample> samples;
+    for (const json& s : document.value("samples", json::array())) samples.push_back(sampleFromJson(s));
+    calibration_ = headCalibrationFromJson(document.at("calibration"));
+    procedures_ = document.value("procedures", json::object());
+    samples_ = std::move(samples);
+    fitted_at_ = document.value("fitted_at", std::string());
+    if (!samples_.empty() && distinctDistances(samples_) >= 2) {
+      try {
+        fit_ = fitKnownDistances(nominalContext(), samples_);
+      } catch (const std::exception&) {
+        fit_.reset();
+      }
+    }
+    applyLocked();
+    std::cerr << "vergence-server: calibration from " << file_ << " (fitted " << fitted_at_ << ")\n";
+  } catch (const std::exception& e) {
+    refusal_ = file_ + ": not used: " + e.what();
+    std::cerr << "vergence-server: " << refusal_ << "\n";
+  }
+}
+
+CalibrationSample CalibrationService::addSample(const cv::Vec3d& point_mm, bool straight_ahead,
+                                                const SamplerOptions& options, int* pan_steps) {
+  if (sampling_.exchange(true)) throw Busy("a calibration sample or procedure is running already");
+  struct Release {
+    std::atomic<bool>& flag;
+    ~Release() { flag = false; }
+  } release{sampling_};
+  CalibrationSample sample = takeSample(loop_, point_mm, straight_ahead, options);
+  // The steps need the fixation's face point held; a step that fails loses only itself.
+  std::vector<CalibrationSample> steps;
+  try {
+    steps = takePanSteps(loop_, nominalContext(), sample, options);
+  } catch (const SampleError&) {
+    steps.clear();
+  }
+  std::lock_guard lock(mutex_);
+  int group = 0;
+  for (const auto& s : samples_) group = std::max(group, s.group + 1);
+  sample.group = group;
+  samples_.push_back(sample);
+  for (CalibrationSample& s : steps) {
+    s.group = group;
+    samples_.push_back(s);
+  }
+  if (pan_steps) *pan_steps = static_cast<int>(steps.size());
+  return sample;
+}
+
+json CalibrationService::solve(const KnownDistanceOptions& options) {
+  std::lock_guard lock(mutex_);
+  KnownDistanceFit fit = fitKnownDistances(nominalContext(), samples_, options);
+  // The procedures' other results (latency, chessboard intrinsics) stay; the fit brings the
+  // joints, the eyes' vertical alignment and (when asked) the optical centre.
+  const geometry::HeadCalibration previous = calibration_;
+  calibration_ = fit.calibration;
+  calibration_.latency_s = previous.latency_s;
+  fit_ = std::move(fit);
+  fitted_at_ = utcNow();
+  applyLocked();
+  saveLocked();
+  json answer = toJson(*fit_);
+  answer["calibration"] = toJson(calibration_);
+  answer["fitted_at"] = fitted_at_;
+  answer["file"] = file_;
+  return answer;
+}
+
+void CalibrationService::clear() {
+  std::lock_guard lock(mutex_);
+  samples_.clear();
+  procedures_ = json::object();
+  fit_.reset();
+  calibration_ = {};
+  fitted_at_.clear();
+  refusal_.clear();
+  applyLocked();
+  std::error_code ec;
+  fs::remove(file_, ec);
+}
+
+geometry::HeadCalibration CalibrationService::current() const {
+  std::lock_guard lock(mutex_);
+  return calibration_;
+}
+
+std::string CalibrationService::refusal() const {
+  std::lock_guard lock(mutex_);
+  return refusal_;
+}
+
+void CalibrationService::applyLocked() { loop_.setCalibration(calibration_); }
+
+json CalibrationService::documentLocked() const {
+  json samples = json::array();
+  for (const auto& s : samples_) samples.push_back(toJson(s));
+  return {{"format", kFormat},
+          {"made_for", {{"width", width_}, {"height", height_}, {"baseline_mm", config_.rig.baseline_mm}}},
+          {"fitted_at", fitted_at_},
+          {"calibration", toJson(calibration_)},
+          {"samples", samples},
+          {"procedures", procedures_}};
+}
+
+void CalibrationService::saveLocked() const {
+  const fs::path path(file_);
+  std::error_code ec;
+  if (path.has_parent_path()) fs::create_directories(path.parent_path(), ec);
+  // Written beside and renamed over, so a crash never leaves half a file.
+  const std::string temporary = file_ + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    if (!out) throw std::runtime_error(file_ + ": cannot be written");
+    out << documentLocked().dump(2, ' ', false, json::error_handler_t::replace) << "\n";
+    if (!out) throw std::runtime_error(file_ + ": cannot be written");
+  }
+  fs::rename(temporary, path, ec);
+  if (ec) throw std::runtime_error(file_ + ": cannot be written: " + ec.message());
+}
+
+json CalibrationService::describe() const {
+  std::lock_guard lock(mutex_);
+  json d = documentLocked();
+  d.erase("format");
+  d["state"] = fitted_at_.empty() ? "nominal" : "fitted";
+  d["file"] = file_;
+  d["refused"] = refusal_.empty() ? json(nullptr) : json(refusal_);
+  d["fit"] = fit_ ? toJson(*fit_) : json(nullptr);
+  d["sampling"] = sampling_.load();
+  d["distances"] = distinctDistances(samples_);
+  d["job"] = {{"procedure", job_.procedure}, {"state", job_.state}, {"progress", job_.progress},
+              {"message", job_.message}, {"started_at", job_.started_at},
+              {"finished_at", job_.finished_at}};
+  return d;
+}
+
+}  // namespace vergence::calibration

@@ -1,0 +1,137 @@
+// Calibration from known distances on the simulated head with a real head's errors (neutral
+// and scale of every joint, FoV, principal point, distortion, deadband, noise): through the
+// same service the API uses, on a stepped loop. Uncalibrated it reads depth far off; after
+// three samples at distances that are not the ones tested, within the figures.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "loop_test_support.hpp"
+#include "vergence/calibration/calibration_json.hpp"
+#include "vergence/calibration/calibration_service.hpp"
+#include "vergence/loop/experiment.hpp"
+
+namespace vergence::calibration {
+namespace {
+
+using loop::RuntimeParameters;
+
+// The procedures read frames from a hub; these tests only sample, so nothing publishes to it.
+const hub::FrameHub hub;
+
+Config seedLikeConfig(unsigned seed, double baseline_mm = 100) {
+  Config config = loop::testing::steppedConfig(baseline_mm, "geometric");
+  config.sim.profile = "seed-like";
+  config.sim.seed = seed;
+  config.calibration.file = (std::filesystem::temp_directory_path() /
+                             ("vergence-calibration-test-" + std::to_string(::getpid()) + ".json"))
+                                .string();
+  return config;
+}
+
+double depthErrorAt(loop::testing::SimLoop& sim, double distance_mm) {
+  const loop::FixationResult r = loop::fixateOn(sim.loop, *sim.rig, {0, 0, distance_mm}, 400, 6);
+  EXPECT_TRUE(r.converged) << distance_mm;
+  return r.depth_mm ? *r.depth_mm - distance_mm : 1e9;
+}
+
+TEST(CalibrationOnTheSimulatedHead, ThreeKnownDistancesBringTheDepthWithinHalfAPercent) {
+  const Config config = seedLikeConfig(3);
+  loop::testing::SimLoop sim(config);
+  CalibrationService service(config, sim.loop, *sim.rig, hub);
+  const double before_far = depthErrorAt(sim, 1200);
+  const double before_near = depthErrorAt(sim, 300);
+  std::printf("uncalibrated: %.1f mm at 300 mm, %.1f mm at 1200 mm\n", before_near, before_far);
+  EXPECT_GT(std::abs(before_far), 30.0);  // the head really is off
+
+  for (double d : {220.0, 450.0, 1100.0}) {
+    sim.rig->placeTarget({0, 0, d});
+    const CalibrationSample s = service.addSample({0, 0, d}, true);
+    EXPECT_EQ(s.frames, SamplerOptions{}.average_frames);
+  }
+  const nlohmann::json fit = service.solve();
+  std::printf("fit: %s\n", fit["parameters"].dump().c_str());
+  for (const auto& r : fit["residuals"]) EXPECT_LT(std::abs(r["depth_mm"].get<double>()), 5.0);
+
+  for (double d : {300.0, 700.0, 1200.0}) {
+    const double error = depthErrorAt(sim, d);
+    std::printf("calibrated: %.2f mm at %.0f mm\n", error, d);
+    EXPECT_LT(std::abs(error), 0.005 * d) << d;
+  }
+  std::filesystem::remove(config.calibration.file);
+}
+
+TEST(CalibrationOnTheSimulatedHead, TheFileIsLoadedAtStartAndRefusedForAnotherBaseline) {
+  const Config config = seedLikeConfig(5);
+  {
+    loop::testing::SimLoop sim(config);
+    CalibrationService service(config, sim.loop, *sim.rig, hub);
+    for (double d : {250.0, 800.0}) {
+      sim.rig->placeTarget({0, 0, d});
+      service.addSample({0, 0, d}, true);
+    }
+    service.solve();
+    ASSERT_TRUE(std::filesystem::exists(config.calibration.file));
+  }
+  {
+    loop::testing::SimLoop sim(config);
+    CalibrationService service(config, sim.loop, *sim.rig, hub);
+    service.load();
+    EXPECT_EQ(service.refusal(), "");
+    EXPECT_EQ(service.describe()["state"], "fitted");
+    EXPECT_NE(service.current().joints[static_cast<int>(Joint::Left)].offset_deg, 0.0);
+  }
+  {
+    Config other = config;
+    other.rig.baseline_mm = 250;
+    loop::testing::SimLoop sim(other);
+    CalibrationService service(other, sim.loop, *sim.rig, hub);
+    service.load();
+    EXPECT_NE(service.refusal().find("baseline"), std::string::npos) << service.refusal();
+    EXPECT_EQ(service.describe()["state"], "nominal");
+    EXPECT_EQ(service.current().joints[static_cast<int>(Joint::Left)].offset_deg, 0.0);
+  }
+  {
+    loop::testing::SimLoop sim(config);
+    CalibrationService service(config, sim.loop, *sim.rig, hub);
+    service.load();
+    service.clear();
+    EXPECT_FALSE(std::filesystem::exists(config.calibration.file));
+    EXPECT_EQ(service.describe()["state"], "nominal");
+  }
+}
+
+TEST(CalibrationOnTheSimulatedHead, ASampleNeedsAnAutomaticModeAndAFace) {
+  Config config = seedLikeConfig(7);
+  loop::testing::SimLoop sim(config);
+  CalibrationService service(config, sim.loop, *sim.rig, hub);
+  ASSERT_TRUE(sim.loop.setMode("manual").isOk());
+  sim.loop.step();
+  try {
+    service.addSample({0, 0, 500}, true);
+    FAIL() << "a sample in manual mode";
+  } catch (const SampleError& e) {
+    EXPECT_EQ(e.status(), 409);
+    EXPECT_EQ(e.error(), "manual mode");
+  }
+  ASSERT_TRUE(sim.loop.setMode("geometric").isOk());
+  // A detector that takes nothing smaller than the frame for a face: nothing in view (a real
+  // room's clutter can hold a false face, which the loop would fixate).
+  RuntimeParameters parameters = sim.loop.runtimeParameters();
+  parameters.detector.min_size_px = 2000;
+  ASSERT_TRUE(sim.loop.setRuntimeParameters(parameters).isOk());
+  try {
+    service.addSample({0, 0, 500}, true);
+    FAIL() << "a sample with no face";
+  } catch (const SampleError& e) {
+    EXPECT_EQ(e.status(), 409);
+    EXPECT_EQ(e.error(), "no face");
+  }
+  EXPECT_EQ(service.describe()["samples"].size(), 0u);
+  EXPECT_THROW(service.solve(), TooFewSamples);
+}
+
+}  // namespace
+}  // namespace vergence::calibration
