@@ -22,8 +22,9 @@ std::optional<std::pair<cv::Vec3d, bool>> readPlace(const json& body, httplib::R
     return std::nullopt;
   }
   for (const auto& [key, value] : body.items()) {
-    if (key != "distance_mm" && key != "point_mm") {
-      sendError(res, 400, "bad body", "unknown key " + key + " (distance_mm or point_mm)");
+    if (key != "distance_mm" && key != "point_mm" && key != "pan_step_deg") {
+      sendError(res, 400, "bad body",
+                "unknown key " + key + " (distance_mm or point_mm, optional pan_step_deg)");
       return std::nullopt;
     }
   }
@@ -60,9 +61,20 @@ void handleSample(const httplib::Request& req, httplib::Response& res, Services&
   if (!body) return;
   const auto place = readPlace(*body, res);
   if (!place) return;
+  calibration::SamplerOptions options;
+  if (body->contains("pan_step_deg")) {
+    const auto step = requireNumber(*body, "pan_step_deg", res);
+    if (!step) return;
+    if (*step < 0 || *step > 15) {
+      sendError(res, 400, "bad value", "pan_step_deg must be 0 (no pan steps) to 15 degrees");
+      return;
+    }
+    options.pan_step_deg = *step;
+  }
   try {
     int pan_steps = 0;
-    const auto sample = services.calibration.addSample(place->first, place->second, {}, &pan_steps);
+    const auto sample =
+        services.calibration.addSample(place->first, place->second, options, &pan_steps);
     json answer = calibration::toJson(sample);
     answer["pan_steps"] = pan_steps;
     answer["samples"] = services.calibration.describe()["samples"].size();
@@ -120,9 +132,12 @@ void registerCalibrationRoutes(Router& router, Services& services) {
 
   json procedure_op = doc::operation(
       "Start a calibration procedure on its own thread: rotation (self-calibration by rotation: "
-      "pixels per degree, fx, wiring faults) or timing (each camera's latency); its progress and "
-      "result in GET /api/calibration's job",
+      "pixels per degree, fx, wiring faults); its progress and result in GET /api/calibration's "
+      "job",
       "calibration");
+  doc::withParameter(procedure_op, "name", "path",
+                     {{"type", "string"}, {"enum", services.calibration.procedures()}},
+                     "the procedure");
   doc::withError(procedure_op, 404, "no such procedure");
   doc::withError(procedure_op, 409, "a sample or another procedure is running");
   router.add(Method::Post, "/api/calibration/procedures/{name}", procedure_op,

@@ -211,7 +211,7 @@ void LoopCycle::apply(const control::ControlCommand& command, const vision::Ster
 }
 
 void LoopCycle::measureDepth(const vision::StereoFaces& faces, double time_s) {
-  const auto reading = control::estimateDepth(context_, angles(), faces);
+  const auto reading = control::estimateDepth(context_, angles(), faces, calibration_.vergence_covariance);
   if (!reading) return;
   depth_ = reading;
   readings_.push_back(reading->depth_mm);

@@ -36,7 +36,10 @@ struct SamplerOptions {
   // After the fixation, the head turned this far either way with the eyes on the same spot:
   // the eyes then point asymmetrically at the same distance, which tells their scales apart
   // from the vergence alone (0: none).
-  double pan_step_deg = 6.0;
+  // Pan steps either way after a sample (the eyes re-fixate in manual mode): they tie the two
+  // eyes' scales to the pan's. Off by default: on the seed-like simulated head they made the
+  // fit worse (pan offset, eye offsets and the face's placement trade off; see issue 9's note).
+  double pan_step_deg = 0.0;
 };
 
 // Progress, for the caller that shows it: a short text.

@@ -3,6 +3,7 @@
 // residual disparity the eyes have not verged away (measured below a pixel when refined).
 #pragma once
 
+#include <array>
 #include <optional>
 
 #include <opencv2/core.hpp>
@@ -15,7 +16,8 @@ namespace vergence::control {
 
 struct DepthReading {
   double depth_mm = 0;      // contract's depth of the face point
-  double sigma_mm = 0;      // one sigma from disparity jitter and servo quantisation
+  double sigma_mm = 0;      // one sigma: jitter, servo quantisation and calibration together
+  double calibration_sigma_mm = 0;  // the calibration's own share (0 when uncalibrated)
   cv::Vec3d point_mm;       // the face point, base frame
   double ray_gap_mm = 0;
   std::optional<double> seed_depth_mm;  // Algorithm 4 from the angles alone
@@ -26,8 +28,20 @@ struct DepthReading {
 inline constexpr double kRefinedSigmaPx = 0.1;
 inline constexpr double kBoxSigmaPx = 1.0;
 
+// Covariance of (left offset deg, left scale, right offset deg, right scale), row-major, as the
+// known-distance fit leaves it (geometry::HeadCalibration::vergence_covariance).
+using VergenceCovariance = std::array<double, 16>;
+
 std::optional<DepthReading> estimateDepth(const ControlContext& context,
                                           const geometry::HeadAngles& angles,
-                                          const vision::StereoFaces& faces);
+                                          const vision::StereoFaces& faces,
+                                          const std::optional<VergenceCovariance>& calibration = {});
+
+// One sigma of a depth from the calibration's uncertainty alone: each eye's physical angle is
+// scale * nominal + offset, so an offset error moves it one for one and a scale error by the
+// nominal angle; the depth's slope against each eye's angle is taken by re-triangulating.
+double calibrationDepthSigmaMm(const ControlContext& context, const geometry::HeadAngles& angles,
+                               const cv::Vec3d& left_ray, const cv::Vec3d& right_ray,
+                               const VergenceCovariance& covariance);
 
 }  // namespace vergence::control
