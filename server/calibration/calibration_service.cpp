@@ -12,6 +12,7 @@
 #include "vergence/calibration/calibration_json.hpp"
 #include "vergence/calibration/frame_tap.hpp"
 #include "vergence/calibration/rotation_check.hpp"
+#include "vergence/calibration/timing_check.hpp"
 
 namespace vergence::calibration {
 
@@ -52,7 +53,7 @@ CalibrationService::~CalibrationService() {
   if (job_thread_.joinable()) job_thread_.join();
 }
 
-std::vector<std::string> CalibrationService::procedures() { return {"rotation"}; }
+std::vector<std::string> CalibrationService::procedures() { return {"rotation", "timing"}; }
 
 json CalibrationService::startProcedure(const std::string& procedure) {
   const auto names = procedures();
@@ -86,6 +87,7 @@ void CalibrationService::runProcedure(const std::string& procedure) {
   std::string state = "done", message = "done";
   try {
     if (procedure == "rotation") result = rotation();
+    if (procedure == "timing") result = timing();
   } catch (const std::exception& e) {
     state = "failed";
     message = e.what();
@@ -126,6 +128,28 @@ json CalibrationService::rotation() {
   json j = toJson(m, report);
   j["scales_from"] = fit_ ? "the known-distance fit" : "nominal (fit the known distances for a true fx)";
   return j;
+}
+
+json CalibrationService::timing() {
+  FrameTap tap(loop_, hub_);
+  // What each camera applies now: the measured error is on top of it.
+  const rig::StereoCameraStatus cameras = rig_.cameras().status();
+  const std::array<double, 2> applied{cameras.left.latency_s.value_or(0.0),
+                                      cameras.right.latency_s.value_or(0.0)};
+  const std::array<EyeTiming, 2> timing =
+      measureTiming(tap, applied, {}, [this](double fraction, const std::string& what) {
+        std::lock_guard lock(mutex_);
+        job_.progress = fraction;
+        job_.message = what;
+      });
+  {
+    std::lock_guard lock(mutex_);
+    for (int eye = 0; eye < 2; ++eye) {
+      if (timing[eye].latency_s) calibration_.latency_s[eye] = std::max(0.0, *timing[eye].latency_s);
+    }
+    applyLocked();
+  }
+  return toJson(timing);
 }
 
 control::ControlContext CalibrationService::nominalContext() const {
@@ -245,7 +269,11 @@ std::string CalibrationService::refusal() const {
   return refusal_;
 }
 
-void CalibrationService::applyLocked() { loop_.setCalibration(calibration_); }
+void CalibrationService::applyLocked() {
+  loop_.setCalibration(calibration_);
+  // A measured latency replaces the configured one; none (cleared) brings it back.
+  for (int eye = 0; eye < 2; ++eye) rig_.cameras().setLatencyS(eye, calibration_.latency_s[eye]);
+}
 
 json CalibrationService::documentLocked() const {
   json samples = json::array();

@@ -13,12 +13,14 @@
 #include <vector>
 
 #include "vergence/app/rig_factory.hpp"
+#include "vergence/calibration/calibration_service.hpp"
 #include "vergence/config/config_loader.hpp"
 #include "vergence/control/controller_factory.hpp"
 #include "vergence/experiment/depth_report.hpp"
 #include "vergence/experiment/moving_target.hpp"
 #include "vergence/experiment/progress_line.hpp"
 #include "vergence/experiment/report_files.hpp"
+#include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
 
 namespace {
@@ -30,6 +32,7 @@ constexpr const char* kUsage =
     "                           [--samples N] [--distances LIST] [--max-frames N] [--read-frames "
     "N]\n"
     "                           [--out DIR] [--quiet] [--protocol depth|moving]\n"
+    "                           [--calibrate LIST]\n"
     "  --config FILE     the simulated rig to run on (default: built-in defaults); sim.realtime "
     "is\n"
     "                    forced to false: the simulation is stepped, as fast as the machine "
@@ -46,6 +49,9 @@ constexpr const char* kUsage =
     "per\n"
     "                    run and summary.json, tables.txt, figure_5_1.svg over all runs\n"
     "  --quiet           no progress bar\n"
+    "  --calibrate LIST  before each run, calibrate the head from known distances straight\n"
+    "                    ahead (cm, e.g. 22,45,110: better not on the test list), as\n"
+    "                    POST /api/calibration/samples and /solve do\n"
     "  --protocol moving issue 11's moving targets (figure-eight at 100 and 300 mm/s, a step from\n"
     "                    150 to 30 cm) for every automatic mode (or those --mode lists); writes\n"
     "                    moving.json, moving.csv and moving.md\n"
@@ -61,6 +67,7 @@ struct Arguments {
   bool quiet = false;
   bool modes_given = false;
   std::string protocol = "depth";
+  std::vector<double> calibrate_mm;  // known distances to calibrate from first
 };
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -136,6 +143,12 @@ Arguments parseArguments(int argc, char** argv) {
       args.options.limits.read_frames = value == "0" ? 0 : wholeNumber(arg, value);
     } else if (arg == "--out") {
       args.out = value;
+    } else if (arg == "--calibrate") {
+      args.calibrate_mm.clear();
+      for (const auto& item : splitList(value))
+        args.calibrate_mm.push_back(10.0 * positiveNumber(arg, item));
+      if (args.calibrate_mm.size() < 2)
+        throw std::invalid_argument("--calibrate: give at least two distances (cm)");
     } else {
       throw std::invalid_argument("unknown argument " + arg);
     }
@@ -190,6 +203,35 @@ class ProgressPrinter {
   int last_tenth_ = -1;
 };
 
+// The head's own calibration, as a user makes it: the face at each known distance, a sample,
+// then the fit (applied to the loop). The calibration file goes to a temporary place.
+void calibrate(const Config& run_config, loop::ControlLoop& loop, rig::Rig& rig, hub::FrameHub& hub,
+               const Arguments& args) {
+  Config config = run_config;
+  config.calibration.file = (std::filesystem::temp_directory_path() /
+                             ("vergence-experiment-calibration-" + std::to_string(::getpid()) + ".json"))
+                                .string();
+  std::filesystem::remove(config.calibration.file);
+  const std::string mode = loop.status().mode;
+  loop.setMode("geometric");
+  calibration::CalibrationService service(config, loop, rig, hub);
+  for (double distance : args.calibrate_mm) {
+    rig.simulation()->placeTarget({0, 0, distance});
+    if (!args.quiet) std::cerr << "calibration sample at " << distance / 10 << " cm" << std::endl;
+    service.addSample({0, 0, distance}, true);
+  }
+  const nlohmann::json fit = service.solve();
+  if (!args.quiet) {
+    for (const auto& [name, p] : fit["parameters"].items()) {
+      if (!p.value("fitted", false)) continue;
+      std::fprintf(stderr, "  %-24s %10.4f +- %.4f\n", name.c_str(), p["value"].get<double>(),
+                   p["sigma"].get<double>());
+    }
+  }
+  std::filesystem::remove(config.calibration.file);
+  loop.setMode(mode);
+}
+
 experiment::RunOutput runOne(const Config& config, const std::string& mode, const Arguments& args,
                              const std::string& run_name) {
   const std::unique_ptr<rig::Rig> rig = app::makeRig(config);
@@ -199,7 +241,9 @@ experiment::RunOutput runOne(const Config& config, const std::string& mode, cons
         "this configuration describes real hardware; vergence-experiment runs on the simulated rig "
         "(on a real head use the server's POST /api/experiments, which prompts the operator)");
   }
-  loop::ControlLoop loop(config, *rig, nullptr);
+  hub::FrameHub hub;
+  loop::ControlLoop loop(config, *rig, &hub);
+  if (!args.calibrate_mm.empty()) calibrate(config, loop, *rig, hub, args);
   experiment::SteppedObserver observer(loop);
   experiment::SimulatedPlacer placer(*simulation);
   experiment::Bench bench{loop, observer, placer, rig->clock()};
@@ -210,7 +254,8 @@ experiment::RunOutput runOne(const Config& config, const std::string& mode, cons
   callbacks.progress = [&printer](const experiment::DepthProgress& p) { printer(p); };
   experiment::RunOutput run;
   run.result = experiment::runDepthExperiment(bench, options, {}, callbacks);
-  run.summary = experiment::summarise(run.result, config, config.sim.profile);
+  run.summary = experiment::summarise(
+      run.result, config, config.sim.profile + (args.calibrate_mm.empty() ? "" : ", calibrated"));
   run.name = experiment::runFolderName(run.summary);
   return run;
 }

@@ -11,7 +11,7 @@
 #include "loop_test_support.hpp"
 #include "vergence/calibration/calibration_json.hpp"
 #include "vergence/calibration/calibration_service.hpp"
-#include "vergence/loop/experiment.hpp"
+#include "vergence/experiment/fixation.hpp"
 
 namespace vergence::calibration {
 namespace {
@@ -32,7 +32,7 @@ Config seedLikeConfig(unsigned seed, double baseline_mm = 100) {
 }
 
 double depthErrorAt(loop::testing::SimLoop& sim, double distance_mm) {
-  const loop::FixationResult r = loop::fixateOn(sim.loop, *sim.rig, {0, 0, distance_mm}, 400, 6);
+  const experiment::FixationResult r = experiment::fixateOn(sim.loop, *sim.rig, {0, 0, distance_mm}, 400, 6);
   EXPECT_TRUE(r.converged) << distance_mm;
   return r.depth_mm ? *r.depth_mm - distance_mm : 1e9;
 }

@@ -72,6 +72,7 @@ class CalibrationService {
   nlohmann::json documentLocked() const;
   void runProcedure(const std::string& procedure);
   nlohmann::json rotation();
+  nlohmann::json timing();
   void saveLocked() const;
   void applyLocked();
 
