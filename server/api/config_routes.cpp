@@ -36,6 +36,21 @@ std::string firstDifference(const json& before, const json& after) {
   return key;
 }
 
+// A merge patch's null removes a key (RFC 7396); a null where the configuration holds null
+// already (an unknown camera latency, echoed as null) is the echo sent back, not a removal.
+void dropUnchangedNulls(json& patch, const json& current) {
+  if (!patch.is_object() || !current.is_object()) return;
+  for (auto it = patch.begin(); it != patch.end();) {
+    const auto there = current.find(it.key());
+    if (it.value().is_null() && there != current.end() && there->is_null()) {
+      it = patch.erase(it);
+      continue;
+    }
+    if (there != current.end()) dropUnchangedNulls(it.value(), *there);
+    ++it;
+  }
+}
+
 // The stored configuration with the loop's live mode (PUT /api/mode changes it without a PATCH).
 Config effectiveConfig(const Services& services) {
   Config config = services.config.get();
@@ -54,7 +69,9 @@ void handlePatch(const httplib::Request& req, httplib::Response& res, Services& 
   const Config current = effectiveConfig(services);
   const json before = configToJson(current);
   json merged = before;
-  merged.merge_patch(*body);
+  json patch = *body;
+  dropUnchangedNulls(patch, before);
+  merged.merge_patch(patch);
   const auto refuseFixed = [&res](const std::string& key) {
     sendError(res, 400, "bad value",
               key + " cannot change at run time (only rig.baseline_mm, cameras.hfov_deg, control.*, detector.*)");

@@ -142,14 +142,12 @@ json CalibrationService::timing() {
         job_.progress = fraction;
         job_.message = what;
       });
-  {
-    std::lock_guard lock(mutex_);
-    for (int eye = 0; eye < 2; ++eye) {
-      if (timing[eye].latency_s) calibration_.latency_s[eye] = std::max(0.0, *timing[eye].latency_s);
-    }
-    applyLocked();
-  }
-  return toJson(timing);
+  // Reported, not applied: on the simulated head with a known true latency of 120 ms it measured
+  // 78 ms for one eye and 145 ms for the other (issue 9's note), so a wrong value would be
+  // trusted as "measured" with a small uncertainty. Set cameras.latency_ms from it by hand.
+  json j = toJson(timing);
+  j["applied"] = false;
+  return j;
 }
 
 control::ControlContext CalibrationService::nominalContext() const {

@@ -12,6 +12,8 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <opencv2/videoio.hpp>
 
 #include "api/api_fixture.hpp"
@@ -180,8 +182,11 @@ TEST(StreamSharing, ClientsOnTheSameOptionsShareOneEncodingPerFrame) {
   for (const auto& read : reads) {
     ASSERT_EQ(read.parts.size(), kParts) << read.error;
     for (std::size_t k = 0; k < kParts; ++k) {
-      distinct_frames.insert(*read.parts[k].timestamp);
-      EXPECT_EQ(read.parts[k].timestamp, reads[0].parts[k].timestamp) << "all clients took the same frames";
+      // Wall-clock stamps: the steady-to-wall offset is read per answer, so the same frame may
+      // differ by microseconds between clients; frames are a frame period apart.
+      distinct_frames.insert(std::round(*read.parts[k].timestamp * 1000.0));
+      EXPECT_NEAR(*read.parts[k].timestamp, *reads[0].parts[k].timestamp, 1e-3)
+          << "all clients took the same frames";
     }
   }
   EXPECT_EQ(distinct_frames.size(), kParts);
