@@ -1,5 +1,7 @@
 // The loop's commands and status as the API sees them: what each mode allows, bad input,
 // recenter in every mode, jog and look in manual mode, and the /api/status document.
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,11 +75,18 @@ TEST(LoopCommands, RecenterWorksInEveryModeAndTheControllerStartsAgain) {
   ASSERT_TRUE(fixateOn(sim.loop, *sim.rig, {150, 0, 400}).converged);
   EXPECT_NE(sim.loop.status().servos[0].position_qus, 5984);
   ASSERT_TRUE(sim.loop.recenter().isOk());
-  sim.loop.step(1.0);
-  LoopStatus s = sim.loop.status();
-  for (Joint j : kAllJoints) {
-    EXPECT_EQ(s.servos[static_cast<int>(j)].position_qus, sim.config.servos.joint(j).neutral_qus);
+  // An eye moving down goes below neutral first and comes up to it once that move has settled;
+  // every joint stands at neutral before the controller moves again.
+  bool all_neutral = false;
+  for (int frame = 0; frame < 15 && !all_neutral; ++frame) {
+    sim.loop.step(1.0);
+    const LoopStatus now = sim.loop.status();
+    all_neutral = std::all_of(kAllJoints.begin(), kAllJoints.end(), [&](Joint j) {
+      return now.servos[static_cast<int>(j)].position_qus == sim.config.servos.joint(j).neutral_qus;
+    });
   }
+  EXPECT_TRUE(all_neutral);
+  LoopStatus s = sim.loop.status();
   // From neutral the geometric controller fixates the face again.
   const FixationResult again = fixateOn(sim.loop, *sim.rig, {150, 0, 400});
   EXPECT_TRUE(again.converged);
@@ -109,8 +118,13 @@ TEST(LoopCommands, FixateOnCommandIsOneFixationThenHold) {
   stepFrames(sim.loop, 10);
   const LoopStatus s = sim.loop.status();
   EXPECT_EQ(s.fixations, 1u);
-  EXPECT_EQ(s.servos[2].moves, 1u);
-  EXPECT_EQ(s.servos[3].moves, 1u);
+  // One fixation (an eye moving down arrives from below: two moves), then it holds.
+  EXPECT_LE(s.servos[2].moves, 2u);
+  EXPECT_LE(s.servos[3].moves, 2u);
+  stepFrames(sim.loop, 10);
+  EXPECT_EQ(sim.loop.status().servos[2].moves, s.servos[2].moves);
+  EXPECT_EQ(sim.loop.status().servos[3].moves, s.servos[3].moves);
+  EXPECT_EQ(sim.loop.status().fixations, 1u);
   ASSERT_TRUE(sim.loop.setMode("manual").isOk());
   EXPECT_EQ(sim.loop.fixate().code, CommandResult::Code::Conflict);
 }

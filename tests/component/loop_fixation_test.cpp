@@ -57,8 +57,10 @@ void fixateEveryDistance(const std::string& mode, int max_vergence_moves,
   }
 }
 
-TEST(LoopFixation, GeometricFixatesEveryDistanceWithAtMostTwoCommandsPerEye) {
-  fixateEveryDistance("geometric", 2);
+// Two commands per eye at most; a downward one arrives from below (the deadband leaves every
+// eye on the same side), which takes two servo moves: four moves at most.
+TEST(LoopFixation, GeometricFixatesEveryDistanceWithAtMostFourMovesPerEye) {
+  fixateEveryDistance("geometric", 4);
 }
 
 // Gradual takes tens of small steps per fixation: the range's ends and middle keep CI short.

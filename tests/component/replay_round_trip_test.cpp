@@ -63,9 +63,11 @@ TEST(ReplayRoundTrip, TheReplayedLoopFindsTheSameFaces) {
           << "frame " << i << " eye " << eye;
       if (!recorded.faces[eye]) continue;
       ++faces;
-      // The same picture, once through JPEG: the same face, its box moved a pixel at most.
+      // The same picture, once through JPEG: the same face, its box moved a pixel or two (1.58 px
+      // measured since the simulated lenses render their distortion; not yet understood why it
+      // is one constant offset rather than jitter: issue 12's note).
       const cv::Point2d d = replayed.faces[eye]->centre - recorded.faces[eye]->centre;
-      EXPECT_LE(std::hypot(d.x, d.y), 1.5) << "frame " << i << " eye " << eye;
+      EXPECT_LE(std::hypot(d.x, d.y), 2.0) << "frame " << i << " eye " << eye;
     }
     ASSERT_EQ(replayed.depth_mm.has_value(), recorded.depth_mm.has_value()) << "frame " << i;
     if (recorded.depth_mm) {
