@@ -23,6 +23,8 @@ json simJson(const rig::SimulationState& s) {
           {"true_depth_mm", s.true_depth_mm},
           {"physical_deg", anglesJson(s.physical)},
           {"commanded_deg", anglesJson(s.commanded)},
+          {"show", s.show},
+          {"orientation_deg", s.orientation_deg},
           {"motion", s.motion},
           {"profile", s.profile}};
 }
@@ -70,8 +72,12 @@ void handlePutTarget(const httplib::Request& req, httplib::Response& res, Servic
   auto body = parseObjectBody(req, res);
   if (!body || !normalisePosition(*body, res)) return;
   const rig::SimulationState state = sim->simulationState();
-  // Start from where the target is now, so a bare {"motion": "circle"} circles around it.
-  json target = {{"motion", "fixed"}, {"position_mm", {state.target_mm[0], state.target_mm[1], state.target_mm[2]}}};
+  // Start from where the target is now and what it shows, so a bare {"motion": "circle"}
+  // circles around it and {"show": "chessboard"} swaps the face for the board where it is.
+  json target = {{"motion", "fixed"},
+                 {"position_mm", {state.target_mm[0], state.target_mm[1], state.target_mm[2]}},
+                 {"show", state.show},
+                 {"orientation_deg", state.orientation_deg}};
   target.merge_patch(*body);
   Config parsed;
   try {
@@ -80,12 +86,8 @@ void handlePutTarget(const httplib::Request& req, httplib::Response& res, Servic
     sendError(res, 400, "bad value", e.what());
     return;
   }
-  const SimTargetConfig& motion = parsed.sim.target;
-  if (motion.motion == SimMotion::Fixed) {
-    sim->placeTarget({motion.position_mm[0], motion.position_mm[1], motion.position_mm[2]});
-  } else {
-    sim->setTargetMotion(motion);
-  }
+  // Fixed is a motion like the others here: what the board shows and its turn come with it.
+  sim->setTargetMotion(parsed.sim.target);
   sendJson(res, simJson(sim->simulationState()));
 }
 
@@ -105,7 +107,9 @@ void registerSimRoutes(Router& router, Services& services) {
                                    {"motion", {{"type", "string"}, {"enum", {"fixed", "line", "circle", "figure_eight", "random_walk"}}}},
                                    {"speed_mm_s", doc::numberSchema()},
                                    {"width_mm", doc::numberSchema()},
-                                   {"height_mm", doc::numberSchema()}}));
+                                   {"height_mm", doc::numberSchema()},
+                                   {"show", {{"type", "string"}, {"enum", {"face", "chessboard"}}}},
+                                   {"orientation_deg", {{"type", "array"}, {"items", doc::numberSchema()}, {"minItems", 3}, {"maxItems", 3}}}}));
   doc::withError(put_op, 404, "not a simulated rig");
   router.add(Method::Put, "/api/sim/target", put_op,
              [&](const httplib::Request& req, httplib::Response& res) { handlePutTarget(req, res, services); });

@@ -27,6 +27,7 @@ const std::vector<std::string> kProtocols{"compact", "pololu"};
 const std::vector<std::string> kOnExit{"off", "neutral", "hold"};
 const std::vector<std::string> kTriggers{"continuous", "on_command"};
 const std::vector<std::string> kMotions{"fixed", "line", "circle", "figure_eight", "random_walk"};
+const std::vector<std::string> kTargetShows{"face", "chessboard"};
 const std::vector<std::string> kProfiles{"ideal", "seed-like"};
 const std::vector<std::string> kSimTimestamps{"exposure", "arrival"};
 const std::vector<std::string> kModes{"gradual", "geometric", "manual"};
@@ -269,7 +270,25 @@ void readSim(JsonReader r, SimConfig& s) {
     tr.number("speed_mm_s", s.target.speed_mm_s, 0, 10000);
     tr.number("width_mm", s.target.width_mm, 0, 10000);
     tr.number("height_mm", s.target.height_mm, 0, 10000);
+    if (int i = tr.choice("show", kTargetShows); i >= 0) s.target.show = static_cast<SimTargetShow>(i);
+    if (const json* o = tr.array("orientation_deg")) {
+      if (o->size() != 3) tr.fail("orientation_deg", "needs [yaw, pitch, roll], got " + config_detail::show(*o));
+      const std::array<double, 3> limit{80, 80, 180};  // beyond 80 deg the board is edge on
+      for (int i = 0; i < 3; ++i) {
+        const json& v = (*o)[i];
+        if (!v.is_number() || !std::isfinite(v.get<double>())) tr.fail("orientation_deg", config_detail::show(v) + " is not a number");
+        if (std::abs(v.get<double>()) > limit[i]) tr.fail("orientation_deg", config_detail::show(v) + " is beyond +-" + std::to_string(static_cast<int>(limit[i])) + " deg");
+        s.target.orientation_deg[i] = v.get<double>();
+      }
+    }
     tr.finish();
+  }
+  if (const json* b = r.object("chessboard")) {
+    JsonReader br(*b, r.pathOf("chessboard"));
+    br.integer("columns", s.chessboard.columns, 2, 40);
+    br.integer("rows", s.chessboard.rows, 2, 40);
+    br.number("square_mm", s.chessboard.square_mm, 1, 500);
+    br.finish();
   }
   r.finish();
 }
@@ -405,11 +424,16 @@ json configToJson(const Config& c) {
               {"timestamps", kSimTimestamps[c.sim.stamp_exposure ? 0 : 1]},
               {"face_image", c.sim.face_image},
               {"face_width_mm", c.sim.face_width_mm},
+              {"chessboard", {{"columns", c.sim.chessboard.columns},
+                              {"rows", c.sim.chessboard.rows},
+                              {"square_mm", c.sim.chessboard.square_mm}}},
               {"target", {{"motion", kMotions[static_cast<int>(c.sim.target.motion)]},
                           {"position_mm", c.sim.target.position_mm},
                           {"speed_mm_s", c.sim.target.speed_mm_s},
                           {"width_mm", c.sim.target.width_mm},
-                          {"height_mm", c.sim.target.height_mm}}}};
+                          {"height_mm", c.sim.target.height_mm},
+                          {"show", kTargetShows[static_cast<int>(c.sim.target.show)]},
+                          {"orientation_deg", c.sim.target.orientation_deg}}}};
   if (c.sim.noise_sigma) sim["noise_sigma"] = *c.sim.noise_sigma;
   if (c.sim.blur_sigma) sim["blur_sigma"] = *c.sim.blur_sigma;
   return {

@@ -64,19 +64,15 @@ FaceBillboard::Anchor FaceBillboard::measureAnchor(const cv::Mat& photo,
   return {centre_sum / found, width_sum / found};
 }
 
-TexturedPlane FaceBillboard::planeAt(const cv::Vec3d& target_mm) const {
-  const double distance = cv::norm(target_mm);
-  const cv::Vec3d normal = distance > 1e-9 ? -target_mm / distance : cv::Vec3d(0, 0, -1);
-  cv::Vec3d down = cv::Vec3d(0, 1, 0) - normal * normal[1];
-  if (cv::norm(down) < 1e-9) down = cv::Vec3d(0, 0, 1);  // looking straight up or down
-  down /= cv::norm(down);
+TexturedPlane FaceBillboard::planeAt(const cv::Vec3d& target_mm,
+                                     const std::array<double, 3>& orientation_deg) const {
   // The photo's right is the viewer's right: a person facing the head shows it their face as
   // the photo shows it to us.
-  const cv::Vec3d right = normal.cross(down);
+  const BoardAxes axes = facingAxes(target_mm, orientation_deg);
   const double s = mmPerTexturePixel();
   TexturedPlane plane = plane_;  // shares the pixels (cv::Mat is reference counted)
-  plane.u_step = s * right;
-  plane.v_step = s * down;
+  plane.u_step = s * axes.right;
+  plane.v_step = s * axes.down;
   plane.origin = target_mm - anchor_.centre.x * plane.u_step - anchor_.centre.y * plane.v_step;
   return plane;
 }

@@ -1,4 +1,4 @@
-// Plane-by-plane rendering with exact homographies; painter's order (room, furniture, face).
+// Plane-by-plane rendering with exact homographies; painter's order (room, furniture, target).
 #include "vergence/sim/scene_renderer.hpp"
 
 #include <algorithm>
@@ -114,9 +114,10 @@ void distortionMaps(const geometry::CameraModel& camera, int margin, cv::Mat& ma
 
 SceneRenderer::SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
                              std::array<geometry::CameraModel, 2> eyes,
-                             double optical_centre_ahead_mm)
+                             double optical_centre_ahead_mm, ChessboardTarget chessboard)
     : scene_(std::move(scene)),
       face_(std::move(face)),
+      chessboard_(std::move(chessboard)),
       head_(baseline_mm, optical_centre_ahead_mm),
       eyes_(eyes) {
   for (int e = 0; e < 2; ++e) {
@@ -128,13 +129,17 @@ SceneRenderer::SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm
 }
 
 cv::Mat SceneRenderer::render(const geometry::HeadAngles& physical, geometry::Eye eye,
-                              const cv::Vec3d& target_mm) const {
+                              const TargetView& target) const {
   const int e = static_cast<int>(eye);
   const geometry::CameraModel& cam = pinhole_[e] ? *pinhole_[e] : camera(eye);
   cv::Mat image(cam.height(), cam.width(), CV_8UC3, cv::Scalar::all(0));
   const geometry::Pose pose = head_.eyePose(physical, eye);
   for (const TexturedPlane& plane : scene_.planes()) drawPlane(image, plane, pose, cam);
-  drawPlane(image, face_.planeAt(target_mm), pose, cam);
+  const TexturedPlane board =
+      target.show == SimTargetShow::Chessboard
+          ? chessboard_.planeAt(target.position_mm, target.orientation_deg)
+          : face_.planeAt(target.position_mm, target.orientation_deg);
+  drawPlane(image, board, pose, cam);
   if (!pinhole_[e]) return image;
   cv::Mat bent;
   cv::remap(image, bent, distort_x_[e], distort_y_[e], cv::INTER_LINEAR, cv::BORDER_REPLICATE);

@@ -35,7 +35,7 @@ std::shared_ptr<const SceneRenderer> makeRenderer(const Config& config,
   return std::make_shared<const SceneRenderer>(
       Scene::room(config.sim.seed), makeFace(config), config.rig.baseline_mm,
       std::array{profile.trueCamera(c, geometry::Eye::Left), profile.trueCamera(c, geometry::Eye::Right)},
-      profile.trueOpticalCentreAheadMm(config.rig));
+      profile.trueOpticalCentreAheadMm(config.rig), ChessboardTarget(config.sim.chessboard));
 }
 
 // The Maestro's channels from the joints, with the deadband the profile says the horns have.
@@ -85,7 +85,7 @@ SimulatedRig::SimulatedRig(const Config& config)
   settings.configured_latency_s = {rig::configuredLatencyS(config.cameras, 0),
                                    rig::configuredLatencyS(config.cameras, 1)};
   const auto world = [this](double time_s) {
-    return WorldState{physicalAngles(time_s), target_->position(time_s)};
+    return WorldState{physicalAngles(time_s), target_->view(time_s)};
   };
   cameras_ = std::make_unique<SimulatedStereoCamera>(settings, renderer_, world, *clock_,
                                                      simulated_clock_.get());
@@ -117,7 +117,10 @@ geometry::HeadAngles SimulatedRig::commandedAngles() const {
 rig::SimulationState SimulatedRig::simulationState() const {
   rig::SimulationState state;
   state.time_s = clock_->now();
-  state.target_mm = target_->position(state.time_s);
+  const TargetView target = target_->view(state.time_s);
+  state.target_mm = target.position_mm;
+  state.show = target.show == SimTargetShow::Chessboard ? "chessboard" : "face";
+  state.orientation_deg = target.orientation_deg;
   state.physical = physicalAngles(state.time_s);
   state.commanded = commandedAngles();
   state.true_depth_mm = renderer_->head().depthOf(state.physical, state.target_mm);

@@ -63,7 +63,7 @@ rig::StereoFrame SimulatedStereoCamera::renderAt(double time_s, std::uint64_t re
   cv::parallel_for_(cv::Range(0, 2), [&](const cv::Range& eyes) {
     for (int e = eyes.start; e < eyes.end; ++e) {
       cv::Mat image =
-          renderer_->render(world.physical, static_cast<geometry::Eye>(e), world.target_mm);
+          renderer_->render(world.physical, static_cast<geometry::Eye>(e), world.target);
       sensor_.apply(image, render_index, e);
       rig::Frame& out = e == 0 ? frame.left : frame.right;
       out.image = image;

@@ -61,6 +61,11 @@ cv::Vec3d TargetMotion::position(double time_s) const {
   return pathPosition(time_s - start_time_s_);
 }
 
+TargetView TargetMotion::view(double time_s) const {
+  std::lock_guard lock(mutex_);
+  return {pathPosition(time_s - start_time_s_), config_.show, config_.orientation_deg};
+}
+
 void TargetMotion::place(const cv::Vec3d& position_mm) {
   std::lock_guard lock(mutex_);
   config_.motion = SimMotion::Fixed;

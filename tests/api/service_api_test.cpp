@@ -199,6 +199,32 @@ TEST_F(ServiceApi, SimShowsTheTruthAndPlacesTheTarget) {
   ASSERT_EQ(request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", 600}}}}).status, 200);
 }
 
+TEST_F(ServiceApi, SimTargetShowsAChessboardWhereTheFaceWas) {
+  ASSERT_EQ(request(port(), "PUT", "/api/sim/target", json{{"x", 20}, {"y", 0}, {"z", 500}}).status, 200);
+  JsonReply reply = request(port(), "PUT", "/api/sim/target",
+                            json{{"show", "chessboard"}, {"orientation_deg", {25, -10, 0}}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["show"], "chessboard");
+  EXPECT_EQ(reply.body["orientation_deg"][0], 25);
+  EXPECT_NEAR(reply.body["target_mm"]["x"].get<double>(), 20, 1e-6);  // where the face was
+  // A new place keeps what the board shows and its turn.
+  reply = request(port(), "PUT", "/api/sim/target", json{{"x", 0}, {"y", 0}, {"z", 450}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["show"], "chessboard");
+  EXPECT_EQ(reply.body["orientation_deg"][1], -10);
+  reply = request(port(), "PUT", "/api/sim/target", json{{"show", "hologram"}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("show"), std::string::npos) << detailOf(reply);
+  reply = request(port(), "PUT", "/api/sim/target", json{{"orientation_deg", {0, 95, 0}}});
+  EXPECT_EQ(reply.status, 400);
+  EXPECT_NE(detailOf(reply).find("orientation_deg"), std::string::npos) << detailOf(reply);
+  EXPECT_EQ(request(port(), "GET", "/api/sim").body["show"], "chessboard");  // refusals changed nothing
+  reply = request(port(), "PUT", "/api/sim/target",
+                  json{{"show", "face"}, {"orientation_deg", {0, 0, 0}}, {"x", 0}, {"y", 0}, {"z", 600}});
+  ASSERT_EQ(reply.status, 200) << reply.raw;
+  EXPECT_EQ(reply.body["show"], "face");
+}
+
 TEST_F(ServiceApi, SimRefusesBadTargets) {
   JsonReply reply = request(port(), "PUT", "/api/sim/target", json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", -100}}}});
   EXPECT_EQ(reply.status, 400);

@@ -120,6 +120,8 @@ struct DetectorConfig {
 };
 
 enum class SimMotion { Fixed, Line, Circle, FigureEight, RandomWalk };
+// What the target board shows: the face photo, or a chessboard for procedure 2.
+enum class SimTargetShow { Face, Chessboard };
 
 struct SimTargetConfig {
   SimMotion motion = SimMotion::RandomWalk;
@@ -127,6 +129,17 @@ struct SimTargetConfig {
   double speed_mm_s = 100;
   double width_mm = 300;   // path extent (line length, circle diameter, figure-eight width)
   double height_mm = 150;  // figure-eight height
+  SimTargetShow show = SimTargetShow::Face;
+  // The board turned from facing the head: yaw about its vertical axis (positive: its right
+  // edge away), pitch about its horizontal axis (positive: its top edge away), roll in its plane.
+  std::array<double, 3> orientation_deg{0, 0, 0};
+};
+
+// The simulated chessboard: inner corners along and down it, and the square's side.
+struct SimChessboardConfig {
+  int columns = 9;
+  int rows = 6;
+  double square_mm = 25;
 };
 
 struct SimConfig {
@@ -140,6 +153,7 @@ struct SimConfig {
   std::optional<double> blur_sigma;   // overrides the profile's blur
   std::string face_image;         // empty: tests/data/astronaut-head.png next to the sources
   double face_width_mm = 150;     // the detector's box on the billboard
+  SimChessboardConfig chessboard;
   SimTargetConfig target;
 };
 

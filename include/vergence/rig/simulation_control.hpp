@@ -16,7 +16,9 @@ namespace vergence::rig {
 
 struct SimulationState {
   double time_s = 0;
-  cv::Vec3d target_mm{0, 0, 0};      // the face centre in the head (base) frame
+  cv::Vec3d target_mm{0, 0, 0};      // the target board's centre in the head (base) frame
+  std::string show = "face";         // face | chessboard
+  std::array<double, 3> orientation_deg{0, 0, 0};  // yaw, pitch, roll from facing the head
   double true_depth_mm = 0;          // contract's depth of the target for the physical head
   geometry::HeadAngles physical;     // where the horns really are
   geometry::HeadAngles commanded;    // what the Maestro is sending

@@ -3,9 +3,11 @@
 // the target point and scaled so that box is face_width_mm wide.
 #pragma once
 
+#include <array>
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "vergence/sim/target_view.hpp"
 #include "vergence/sim/textured_plane.hpp"
 
 namespace vergence::sim {
@@ -28,8 +30,10 @@ class FaceBillboard {
   static Anchor measureAnchor(const cv::Mat& photo, const std::string& cascade_path);
 
   // The board for a target at `target_mm`, its normal toward the base frame's origin and its
-  // rows level (texture down = the base frame's y, made perpendicular to the normal).
-  TexturedPlane planeAt(const cv::Vec3d& target_mm) const;
+  // rows level (texture down = the base frame's y, made perpendicular to the normal), then
+  // turned by `orientation_deg` (facingAxes).
+  TexturedPlane planeAt(const cv::Vec3d& target_mm,
+                        const std::array<double, 3>& orientation_deg = {0, 0, 0}) const;
   const Anchor& anchor() const { return anchor_; }
   double mmPerTexturePixel() const { return face_width_mm_ / anchor_.box_width_px; }
 

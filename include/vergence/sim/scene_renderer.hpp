@@ -9,21 +9,30 @@
 
 #include "vergence/geometry/camera_model.hpp"
 #include "vergence/geometry/head_kinematics.hpp"
+#include "vergence/sim/chessboard_target.hpp"
 #include "vergence/sim/face_billboard.hpp"
 #include "vergence/sim/scene.hpp"
+#include "vergence/sim/target_view.hpp"
 
 namespace vergence::sim {
 
 class SceneRenderer {
  public:
   // `eyes`: the true cameras (the error profile's FoV, principal point, distortion);
-  // `optical_centre_ahead_mm`: where the true optical centres sit ahead of their axes.
+  // `optical_centre_ahead_mm`: where the true optical centres sit ahead of their axes;
+  // `chessboard`: what the target shows when it is not the face.
   SceneRenderer(Scene scene, FaceBillboard face, double baseline_mm,
-                std::array<geometry::CameraModel, 2> eyes, double optical_centre_ahead_mm = 0);
+                std::array<geometry::CameraModel, 2> eyes, double optical_centre_ahead_mm = 0,
+                ChessboardTarget chessboard = ChessboardTarget(SimChessboardConfig{}));
 
   // BGR 8 bit at the eye's size, before any sensor effects (noise, blur).
   cv::Mat render(const geometry::HeadAngles& physical, geometry::Eye eye,
-                 const cv::Vec3d& target_mm) const;
+                 const TargetView& target) const;
+  // The face, unturned, at `target_mm`.
+  cv::Mat render(const geometry::HeadAngles& physical, geometry::Eye eye,
+                 const cv::Vec3d& target_mm) const {
+    return render(physical, eye, TargetView{target_mm});
+  }
   // Where this renderer puts a point of the base frame (pixel edges, as CameraModel).
   std::optional<cv::Point2d> project(const geometry::HeadAngles& physical, geometry::Eye eye,
                                      const cv::Vec3d& point_mm) const;
@@ -37,10 +46,12 @@ class SceneRenderer {
   }
   const geometry::HeadKinematics& head() const { return head_; }
   const FaceBillboard& face() const { return face_; }
+  const ChessboardTarget& chessboard() const { return chessboard_; }
 
  private:
   Scene scene_;
   FaceBillboard face_;
+  ChessboardTarget chessboard_;
   geometry::HeadKinematics head_;
   std::array<geometry::CameraModel, 2> eyes_;
   // Per eye, for a lens with distortion: the pinhole camera drawn first (the same intrinsics

@@ -30,7 +30,7 @@ namespace vergence::sim {
 // The world as the cameras see it at one instant.
 struct WorldState {
   geometry::HeadAngles physical;  // where the horns really are
-  cv::Vec3d target_mm;            // the face centre, base frame
+  TargetView target;              // the target board: where, what it shows, how it is turned
 };
 
 struct SimulatedCameraSettings {

@@ -1,4 +1,4 @@
-// Where the simulated face is at any simulated time: fixed, a scripted path (line, circle,
+// Where the simulated target is at any simulated time: fixed, a scripted path (line, circle,
 // figure-eight) at a given speed, or a slow smooth random walk in a box in front of the head.
 // A pure function of time and seed, so every reader (both eyes, /api/sim) agrees.
 #pragma once
@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "vergence/config/config.hpp"
+#include "vergence/sim/target_view.hpp"
 
 namespace vergence::sim {
 
@@ -23,7 +24,10 @@ class TargetMotion {
   TargetMotion(const SimTargetConfig& config, unsigned seed, double start_time_s = 0);
 
   cv::Vec3d position(double time_s) const;
-  // Holds the target at `position_mm` from now on (motion becomes fixed).
+  // The position with what the board shows and how it is turned, read together.
+  TargetView view(double time_s) const;
+  // Holds the target at `position_mm` from now on (motion becomes fixed; what it shows and
+  // how it is turned stay).
   void place(const cv::Vec3d& position_mm);
   // A new motion whose path starts at `time_s`.
   void setMotion(const SimTargetConfig& config, double time_s);
