@@ -68,6 +68,56 @@ function renderCalibration(c) {
   }
   calEl('cal-rms').textContent = c.fit ? `rms ${calFmt(c.fit.rms_px, 3)} px over ${c.fit.distances} distances` : '';
   calEl('cal-solve').disabled = calibration.busy || (c.distances || 0) < 2;
+  renderJob(c);
+}
+
+// What a finished procedure found, in a line per eye or fault.
+function procedureSummary(name, r) {
+  if (!r) return '';
+  if (name === 'chessboard') {
+    return ['left', 'right'].map((eye) => {
+      const e = r[eye] || {};
+      if (e.error) return `${eye}: ${e.error}`;
+      return `${eye}: fx ${calFmt(e.fx, 1)} ± ${calFmt(e.sigma && e.sigma.fx, 1)} px, `
+        + `centre (${calFmt(e.cx, 1)}, ${calFmt(e.cy, 1)}), k1 ${calFmt(e.k1, 3)}, `
+        + `${e.boards_used} boards, rms ${calFmt(e.rms_px, 2)} px`;
+    }).join(' · ');
+  }
+  if (name === 'rotation') {
+    return r.faults && r.faults.length ? `faults: ${r.faults.join('; ')}` : 'no wiring fault found';
+  }
+  if (name === 'timing') {
+    return ['left', 'right'].map((eye) => {
+      const e = r[eye] || {};
+      return `${eye}: latency ${calFmt(e.latency_ms, 0)} ms`;
+    }).join(' · ') + (r.applied === false ? ' (reported, not applied)' : '');
+  }
+  return '';
+}
+
+function renderJob(c) {
+  const job = c.job || {};
+  const running = job.state === 'running';
+  calEl('cal-job-bar').style.width = `${Math.round(100 * (running ? job.progress : job.state === 'idle' ? 0 : 1))}%`;
+  calEl('cal-job').textContent = job.state && job.state !== 'idle'
+    ? `${job.procedure}: ${job.state}${job.message ? ' – ' + job.message : ''}` : '';
+  const done = job.state === 'done' && c.procedures && c.procedures[job.procedure];
+  calEl('cal-job-result').textContent = done ? procedureSummary(job.procedure, c.procedures[job.procedure]) : '';
+  for (const name of ['rotation', 'timing', 'chessboard']) {
+    calEl(`cal-proc-${name}`).disabled = running || calibration.busy;
+  }
+  // Follow a running job until it ends.
+  clearTimeout(calibration.jobTimer);
+  if (running) calibration.jobTimer = setTimeout(refreshCalibration, 1000);
+}
+
+function startProcedure(name) {
+  if (name === 'chessboard' && !state.sim
+      && !window.confirm('Hold a 9x6 chessboard (25 mm squares) in view of both cameras; keep it still a moment at each of fifteen places and tilts. Start?')) return;
+  calRun(`starting ${name}…`, async () => {
+    await api('POST', `/api/calibration/procedures/${name}`, {});
+    calSay('');
+  });
 }
 
 async function refreshCalibration() {
@@ -131,10 +181,15 @@ function setupCalibration() {
   calEl('cal-solve').addEventListener('click', solveCalibration);
   calEl('cal-reset').addEventListener('click', resetCalibration);
   calEl('cal-distance').addEventListener('input', calPrompt);
+  for (const name of ['rotation', 'timing', 'chessboard']) {
+    calEl(`cal-proc-${name}`).addEventListener('click', () => startProcedure(name));
+  }
   calPrompt();
   refreshCalibration();
   // The sim panel appears once app.js knows the rig is simulated: the prompt follows it.
   setInterval(calPrompt, 2000);
 }
 
-document.addEventListener('DOMContentLoaded', setupCalibration);
+// index.html adds the scripts after the page has loaded, so DOMContentLoaded may be gone.
+if (document.readyState === 'loading') document.addEventListener('DOMContentLoaded', setupCalibration);
+else setupCalibration();

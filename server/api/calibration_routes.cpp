@@ -132,20 +132,32 @@ void registerCalibrationRoutes(Router& router, Services& services) {
 
   json procedure_op = doc::operation(
       "Start a calibration procedure on its own thread: rotation (self-calibration by rotation: "
-      "pixels per degree, fx, wiring faults); its progress and result in GET /api/calibration's "
-      "job",
+      "pixels per degree, fx, wiring faults), timing (each camera's latency, reported), "
+      "chessboard (each eye's fx fy cx cy k1 k2 from a 9x6 board: held before the cameras, "
+      "turned by the simulator, or photos in a folder; body options folder, columns, rows, "
+      "square_mm, boards, seconds); its progress and result in GET /api/calibration's job",
       "calibration");
   doc::withParameter(procedure_op, "name", "path",
                      {{"type", "string"}, {"enum", services.calibration.procedures()}},
                      "the procedure");
+  doc::withError(procedure_op, 400, "bad options (the message names the option)");
   doc::withError(procedure_op, 404, "no such procedure");
   doc::withError(procedure_op, 409, "a sample or another procedure is running");
   router.add(Method::Post, "/api/calibration/procedures/{name}", procedure_op,
              [&](const httplib::Request& req, httplib::Response& res) {
+               // No body is no options; a body must be an object.
+               json options = json::object();
+               if (!req.body.empty()) {
+                 const auto body = parseObjectBody(req, res);
+                 if (!body) return;
+                 options = *body;
+               }
                try {
-                 sendJson(res, services.calibration.startProcedure(req.matches[1]), 202);
+                 sendJson(res, services.calibration.startProcedure(req.matches[1], options), 202);
                } catch (const std::invalid_argument& e) {
                  sendError(res, 404, "no such procedure", e.what());
+               } catch (const calibration::BadProcedureOptions& e) {
+                 sendError(res, 400, "bad options", e.what());
                } catch (const calibration::Busy& e) {
                  sendError(res, 409, "busy", e.what());
                }

@@ -10,6 +10,7 @@
 #include <iostream>
 
 #include "vergence/calibration/calibration_json.hpp"
+#include "vergence/calibration/chessboard_capture.hpp"
 #include "vergence/calibration/frame_tap.hpp"
 #include "vergence/calibration/rotation_check.hpp"
 #include "vergence/calibration/timing_check.hpp"
@@ -53,20 +54,81 @@ CalibrationService::~CalibrationService() {
   if (job_thread_.joinable()) job_thread_.join();
 }
 
-std::vector<std::string> CalibrationService::procedures() { return {"rotation", "timing"}; }
+std::vector<std::string> CalibrationService::procedures() {
+  return {"rotation", "timing", "chessboard"};
+}
 
-json CalibrationService::startProcedure(const std::string& procedure) {
+namespace {
+
+// The chessboard's options, checked before the job starts so a bad one is a 400.
+ChessboardCaptureOptions chessboardOptions(const json& o, std::string* folder) {
+  ChessboardCaptureOptions c;
+  const auto integer = [&](const char* key, int& value, int low, int high) {
+    if (!o.contains(key)) return;
+    const json& v = o.at(key);
+    if (!v.is_number_integer() || v.get<long long>() < low || v.get<long long>() > high) {
+      throw BadProcedureOptions(std::string(key) + ": must be a whole number from " +
+                                std::to_string(low) + " to " + std::to_string(high));
+    }
+    value = v.get<int>();
+  };
+  const auto number = [&](const char* key, double& value, double low, double high) {
+    if (!o.contains(key)) return;
+    const json& v = o.at(key);
+    if (!v.is_number() || !(v.get<double>() >= low && v.get<double>() <= high)) {
+      throw BadProcedureOptions(std::string(key) + ": must be a number from " +
+                                std::to_string(low) + " to " + std::to_string(high));
+    }
+    value = v.get<double>();
+  };
+  for (const auto& [key, value] : o.items()) {
+    static const std::vector<std::string> known{"folder", "columns", "rows", "square_mm",
+                                                "boards", "seconds"};
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      throw BadProcedureOptions("unknown option \"" + key +
+                                "\" (folder, columns, rows, square_mm, boards, seconds)");
+    }
+  }
+  integer("columns", c.pattern.columns, 3, 40);
+  integer("rows", c.pattern.rows, 3, 40);
+  number("square_mm", c.pattern.square_mm, 1, 500);
+  integer("boards", c.boards, 5, 60);
+  number("seconds", c.seconds, 5, 1800);
+  if (c.pattern.columns == c.pattern.rows) {
+    throw BadProcedureOptions("columns and rows: must differ (a square board's corners could be "
+                              "numbered from another corner)");
+  }
+  if (o.contains("folder")) {
+    if (!o.at("folder").is_string() || o.at("folder").get<std::string>().empty()) {
+      throw BadProcedureOptions("folder: must be a folder's path");
+    }
+    *folder = o.at("folder").get<std::string>();
+  }
+  return c;
+}
+
+}  // namespace
+
+json CalibrationService::startProcedure(const std::string& procedure, const json& options) {
   const auto names = procedures();
   if (std::find(names.begin(), names.end(), procedure) == names.end()) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown procedure \"" + procedure + "\" (" + list + ")");
   }
+  if (!options.is_object()) throw BadProcedureOptions("the options must be a JSON object");
+  if (procedure == "chessboard") {
+    std::string folder;
+    chessboardOptions(options, &folder);
+  } else if (!options.empty()) {
+    throw BadProcedureOptions("unknown option \"" + options.items().begin().key() + "\": " +
+                              procedure + " takes none");
+  }
   if (sampling_.exchange(true)) throw Busy("a calibration sample or procedure is running already");
   std::lock_guard lock(mutex_);
   if (job_thread_.joinable()) job_thread_.join();
   job_ = Job{procedure, "running", 0, "starting", nullptr, utcNow(), ""};
-  job_thread_ = std::jthread([this, procedure] { runProcedure(procedure); });
+  job_thread_ = std::jthread([this, procedure, options] { runProcedure(procedure, options); });
   return {{"procedure", procedure}, {"state", "running"}, {"started_at", job_.started_at}};
 }
 
@@ -82,12 +144,13 @@ json CalibrationService::waitProcedure() {
           {"result", job_.result}};
 }
 
-void CalibrationService::runProcedure(const std::string& procedure) {
+void CalibrationService::runProcedure(const std::string& procedure, const json& options) {
   json result;
   std::string state = "done", message = "done";
   try {
     if (procedure == "rotation") result = rotation();
     if (procedure == "timing") result = timing();
+    if (procedure == "chessboard") result = chessboard(options);
   } catch (const std::exception& e) {
     state = "failed";
     message = e.what();
@@ -121,8 +184,9 @@ json CalibrationService::rotation() {
   });
   control::ControlContext context = nominalContext();
   {
+    // The scales when the known distances gave them, the lenses when the chessboard did.
     std::lock_guard lock(mutex_);
-    context.joints = calibration_.joints;  // the scales, when the known distances gave them
+    context = control::ControlContext::fromConfig(config_, width_, height_, calibration_);
   }
   const RotationReport report = analyseRotation(m, context);
   json j = toJson(m, report);
@@ -154,6 +218,109 @@ control::ControlContext CalibrationService::nominalContext() const {
   return control::ControlContext::fromConfig(config_, width_, height_);
 }
 
+control::ControlContext CalibrationService::fitContextLocked() const {
+  geometry::HeadCalibration lenses;
+  lenses.cameras = board_cameras_;
+  return control::ControlContext::fromConfig(config_, width_, height_, lenses);
+}
+
+void CalibrationService::progressLocked(double fraction, const std::string& what) {
+  job_.progress = fraction;
+  job_.message = what;
+}
+
+json CalibrationService::chessboard(const json& options) {
+  std::string folder;
+  const ChessboardCaptureOptions capture = chessboardOptions(options, &folder);
+  const Progress progress = [this](double fraction, const std::string& what) {
+    std::lock_guard lock(mutex_);
+    progressLocked(fraction, what);
+  };
+  FrameTap tap(loop_, hub_);
+  ChessboardViews views;
+  std::string source;
+  if (!folder.empty()) {
+    views = readBoardPhotos(folder);
+    source = "photos in " + folder;
+  } else if (rig::SimulationControl* simulation = rig_.simulation()) {
+    views = captureSimulatedBoards(tap, *simulation, config_.rig.baseline_mm, capture, progress);
+    source = "the simulated board";
+  } else {
+    views = captureHeldBoards(tap, capture, progress);
+    source = "a board held before the cameras";
+  }
+  progress(0.92, "fitting each eye's lens");
+  json result = {{"source", source},
+                 {"pattern", {{"columns", capture.pattern.columns},
+                              {"rows", capture.pattern.rows},
+                              {"square_mm", capture.pattern.square_mm}}}};
+  std::array<std::optional<CameraCalibration>, 2> measured;
+  std::string failures;
+  for (int e = 0; e < 2; ++e) {
+    const char* eye = e == 0 ? "left" : "right";
+    json views_json = json::array();
+    try {
+      const ChessboardIntrinsics fit = calibrateFromChessboards(views[e], capture.pattern);
+      if (fit.image_size.width != width_ || fit.image_size.height != height_) {
+        throw ChessboardError("the photos are " + std::to_string(fit.image_size.width) + "x" +
+                                  std::to_string(fit.image_size.height) + ", the cameras " +
+                                  std::to_string(width_) + "x" + std::to_string(height_),
+                              fit.views);
+      }
+      for (const ChessboardView& v : fit.views) {
+        views_json.push_back({{"name", v.name}, {"used", v.used}, {"reason", v.reason},
+                              {"rms_px", v.rms_px}});
+      }
+      measured[e] = fit.camera;
+      const auto& d = fit.deviation;
+      result[eye] = {{"fx", fit.camera.fx}, {"fy", fit.camera.fy}, {"cx", fit.camera.cx},
+                     {"cy", fit.camera.cy}, {"k1", fit.camera.distortion.at(0)},
+                     {"k2", fit.camera.distortion.at(1)},
+                     {"sigma", {{"fx", d.fx}, {"fy", d.fy}, {"cx", d.cx}, {"cy", d.cy},
+                                {"k1", d.k1}, {"k2", d.k2}}},
+                     {"rms_px", fit.rms_px}, {"boards_used", fit.boards_used},
+                     {"views", views_json}};
+    } catch (const ChessboardError& e) {
+      for (const ChessboardView& v : e.views()) {
+        views_json.push_back({{"name", v.name}, {"used", v.used}, {"reason", v.reason}});
+      }
+      result[eye] = {{"error", e.what()}, {"views", views_json}};
+      failures += std::string(failures.empty() ? "" : "; ") + eye + " eye: " + e.what();
+    }
+  }
+  if (!measured[0] && !measured[1]) throw std::runtime_error(failures);
+  std::lock_guard lock(mutex_);
+  for (int e = 0; e < 2; ++e) {
+    if (measured[e]) board_cameras_[e] = measured[e];
+  }
+  geometry::HeadCalibration lenses;
+  lenses.cameras = board_cameras_;
+  result["head"] = toJson(lenses);
+  // The known distances were seen through the old lenses: fit them again through the new ones
+  // (the boresights move with the principal points).
+  if (fit_) {
+    try {
+      KnownDistanceFit fit = fitKnownDistances(fitContextLocked(), samples_);
+      const geometry::HeadCalibration previous = calibration_;
+      calibration_ = fit.calibration;
+      calibration_.latency_s = previous.latency_s;
+      fit_ = std::move(fit);
+      fitted_at_ = utcNow();
+      result["refitted"] = true;
+    } catch (const std::exception& e) {
+      result["refitted"] = std::string("not refitted: ") + e.what();
+    }
+  } else {
+    for (int e = 0; e < 2; ++e) {
+      if (board_cameras_[e]) calibration_.cameras[e] = board_cameras_[e];
+    }
+    result["refitted"] = false;
+  }
+  if (!failures.empty()) result["warning"] = failures;
+  applyLocked();
+  return result;
+}
+
 void CalibrationService::load() {
   std::lock_guard lock(mutex_);
   std::error_code ec;
@@ -180,11 +347,15 @@ void CalibrationService::load() {
     for (const json& s : document.value("samples", json::array())) samples.push_back(sampleFromJson(s));
     calibration_ = headCalibrationFromJson(document.at("calibration"));
     procedures_ = document.value("procedures", json::object());
+    board_cameras_ = {};
+    if (procedures_.contains("chessboard") && procedures_["chessboard"].contains("head")) {
+      board_cameras_ = headCalibrationFromJson(procedures_["chessboard"]["head"]).cameras;
+    }
     samples_ = std::move(samples);
     fitted_at_ = document.value("fitted_at", std::string());
     if (!samples_.empty() && distinctDistances(samples_) >= 2) {
       try {
-        fit_ = fitKnownDistances(nominalContext(), samples_);
+        fit_ = fitKnownDistances(fitContextLocked(), samples_);
       } catch (const std::exception&) {
         fit_.reset();
       }
@@ -227,7 +398,7 @@ CalibrationSample CalibrationService::addSample(const cv::Vec3d& point_mm, bool 
 
 json CalibrationService::solve(const KnownDistanceOptions& options) {
   std::lock_guard lock(mutex_);
-  KnownDistanceFit fit = fitKnownDistances(nominalContext(), samples_, options);
+  KnownDistanceFit fit = fitKnownDistances(fitContextLocked(), samples_, options);
   // The procedures' other results (latency, chessboard intrinsics) stay; the fit brings the
   // joints, the eyes' vertical alignment and (when asked) the optical centre.
   const geometry::HeadCalibration previous = calibration_;
@@ -248,6 +419,7 @@ void CalibrationService::clear() {
   std::lock_guard lock(mutex_);
   samples_.clear();
   procedures_ = json::object();
+  board_cameras_ = {};
   fit_.reset();
   calibration_ = {};
   fitted_at_.clear();

@@ -248,6 +248,20 @@ async function main() {
       (await page.$$eval('#rec-list li', (items) => items.map((li) => li.dataset.id))).join() === current.id);
     assert.match(await page.textContent('#rec-message'), new RegExp(`saved ${current.id}`));
 
+    // The Calibration card shows what the server has: a chessboard job from OpenCV's sample
+    // photos, each eye's fx on the card (the card loads its state by itself at page load).
+    const photos = new URL('../data/stereo-chessboard', import.meta.url).pathname;
+    assert.equal((await api('POST', '/api/calibration/procedures/chessboard', { folder: photos })).status, 202);
+    await eventually('the chessboard job ends', async () => (await api('GET', '/api/calibration')).body.job.state === 'done', 300);
+    await page.reload();
+    await eventually('the card shows the chessboard result', async () =>
+      /left: fx 5\d\d\.\d .*right: fx 5\d\d\.\d/.test(await page.textContent('#cal-job-result')), 300);
+    assert.match(await page.textContent('#cal-job'), /chessboard: done/);
+    assert.equal(await page.$eval('#cal-proc-chessboard', (b) => b.disabled), false);
+    // Those photos came from other cameras (fx 535 px, the simulated eyes 417): forget them.
+    assert.equal((await api('DELETE', '/api/calibration')).status, 200);
+    await eventually('the connection shows connected again', async () => (await page.textContent('#connection')) === 'connected');
+
     await sleep(1500);  // let the plot gather a little history for the picture
     const shot = path.join(work, 'dashboard.png');
     await page.screenshot({ path: shot });

@@ -4,6 +4,7 @@
 // Thread-safe; one sample is taken at a time.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <mutex>
@@ -31,6 +32,12 @@ class Busy : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A procedure's options that cannot be used (an unknown key, a value out of range): 400.
+class BadProcedureOptions : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 class CalibrationService {
  public:
   CalibrationService(const Config& config, loop::ControlLoop& loop, rig::Rig& rig,
@@ -53,9 +60,12 @@ class CalibrationService {
   nlohmann::json describe() const;
 
   // The procedures that take a while run one at a time on their own thread: "rotation"
-  // (self-calibration by rotation) and "timing" (each camera's latency). Throws Busy, or
-  // std::invalid_argument for an unknown procedure. The job's state is in describe()["job"].
-  nlohmann::json startProcedure(const std::string& procedure);
+  // (self-calibration by rotation), "timing" (each camera's latency) and "chessboard" (each
+  // eye's intrinsics; options: folder, columns, rows, square_mm, boards, seconds). Throws Busy,
+  // std::invalid_argument for an unknown procedure, BadProcedureOptions naming the option. The
+  // job's state is in describe()["job"].
+  nlohmann::json startProcedure(const std::string& procedure,
+                                const nlohmann::json& options = nlohmann::json::object());
   // Waits for the running procedure to end (tests, tools); its result.
   nlohmann::json waitProcedure();
   static std::vector<std::string> procedures();
@@ -70,9 +80,14 @@ class CalibrationService {
 
  private:
   nlohmann::json documentLocked() const;
-  void runProcedure(const std::string& procedure);
+  void runProcedure(const std::string& procedure, const nlohmann::json& options);
   nlohmann::json rotation();
   nlohmann::json timing();
+  nlohmann::json chessboard(const nlohmann::json& options);
+  // The head the known-distance fit starts from: the configuration's, with each eye's camera
+  // model from the chessboard when that procedure has measured it.
+  control::ControlContext fitContextLocked() const;
+  void progressLocked(double fraction, const std::string& what);
   void saveLocked() const;
   void applyLocked();
 
@@ -101,6 +116,8 @@ class CalibrationService {
     std::string started_at, finished_at;
   } job_;
   nlohmann::json procedures_ = nlohmann::json::object();  // the last result of each, saved
+  // Each eye's camera model as the chessboard measured it (none: not measured).
+  std::array<std::optional<CameraCalibration>, 2> board_cameras_;
   std::jthread job_thread_;  // last: it uses everything above
 };
 
