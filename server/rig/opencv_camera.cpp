@@ -24,8 +24,12 @@ SourceKind classifySource(const std::string& source) {
 }
 
 OpenCvCamera::OpenCvCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff)
-    : request_(std::move(request)), kind_(classifySource(request_.source)), clock_(clock), backoff_(backoff),
-      latency_(request_.latency_s) {
+    : request_(std::move(request)),
+      kind_(classifySource(request_.source)),
+      clock_(clock),
+      backoff_(backoff),
+      latency_(request_.latency_s),
+      failures_("camera reader (" + request_.source + ")") {
   state_.source = request_.source;
   state_.error = "not opened yet";
   state_.timestamp_source = TimestampSource::Arrival;
@@ -112,7 +116,21 @@ void OpenCvCamera::publish(cv::Mat image, double arrival_s) {
   arrived_.notify_all();
 }
 
+// An exception from OpenCV or the backend (cv::Exception on a broken stream, bad_alloc) must
+// not end the reader: it is logged and counted, the source is closed and reported down, and
+// the reader starts again after a backoff.
 void OpenCvCamera::run(std::stop_token stop) {
+  runRestarting(
+      stop, failures_, RestartPolicy{backoff_.initial_s, backoff_.max_s},
+      [this](std::stop_token s) { read(s); },
+      [this](const std::string& what) {
+        capture_.release();
+        failed("reader failed: " + what);
+      });
+  capture_.release();
+}
+
+void OpenCvCamera::read(std::stop_token stop) {
   double backoff = backoff_.initial_s;
   double next_frame_due = clock_.now();
   while (!stop.stop_requested()) {
@@ -148,7 +166,6 @@ void OpenCvCamera::run(std::stop_token stop) {
     }
     publish(std::move(image), clock_.now());
   }
-  capture_.release();
 }
 
 std::optional<Frame> OpenCvCamera::newerThan(std::uint64_t after, double timeout_s) {
@@ -161,10 +178,13 @@ std::optional<Frame> OpenCvCamera::newerThan(std::uint64_t after, double timeout
 }
 
 CameraState OpenCvCamera::state() const {
+  const FailureRecord failures = failures_.snapshot();
   std::lock_guard lock(mutex_);
   CameraState state = state_;
   state.latency_s = latency_.latencyS();
   state.latency_origin = latency_.origin();
+  state.thread_failures = failures.count;
+  state.last_failure = failures.last;
   return state;
 }
 

@@ -127,6 +127,10 @@ std::optional<rig::StereoFrame> SimulatedStereoCamera::deliverDue(double now_s) 
 
 void SimulatedStereoCamera::publish(rig::StereoFrame frame) {
   std::lock_guard lock(mutex_);
+  for (rig::CameraState* eye : {&status_.left, &status_.right}) {
+    eye->ok = true;
+    eye->error.clear();
+  }
   if (latest_) {
     ++status_.left.dropped;
     ++status_.right.dropped;
@@ -135,7 +139,21 @@ void SimulatedStereoCamera::publish(rig::StereoFrame frame) {
   ready_.notify_all();
 }
 
-void SimulatedStereoCamera::run(const std::stop_token& stop) {
+// A failure while rendering (a channel the Maestro lacks, out of memory) is caught, counted
+// and shown on both eyes; the renderer starts again after a short backoff.
+void SimulatedStereoCamera::run(std::stop_token stop) {
+  rig::runRestarting(
+      stop, failures_, rig::RestartPolicy{0.1, 2.0}, [this](std::stop_token s) { pace(s); },
+      [this](const std::string& what) {
+        std::lock_guard lock(mutex_);
+        for (rig::CameraState* eye : {&status_.left, &status_.right}) {
+          eye->ok = false;
+          eye->error = "sim: rendering failed: " + what;
+        }
+      });
+}
+
+void SimulatedStereoCamera::pace(std::stop_token stop) {
   const double period = 1.0 / settings_.fps;
   double next_exposure = clock_.now();
   while (!stop.stop_requested()) {
@@ -185,12 +203,15 @@ std::optional<rig::StereoFrame> SimulatedStereoCamera::next(double timeout_s) {
 }
 
 rig::StereoCameraStatus SimulatedStereoCamera::status() const {
+  const rig::FailureRecord failures = failures_.snapshot();
   std::lock_guard lock(mutex_);
   rig::StereoCameraStatus status = status_;
   for (int eye = 0; eye < 2; ++eye) {
     rig::CameraState& state = eye == 0 ? status.left : status.right;
     state.latency_s = latency_[eye].latencyS();
     state.latency_origin = latency_[eye].origin();
+    state.thread_failures = failures.count;
+    state.last_failure = failures.last;
   }
   return status;
 }

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <future>
+#include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
 
@@ -27,16 +28,27 @@ cv::Point2d centreOf(const cv::Rect2d& box) {
 StereoFaceFinder::StereoFaceFinder(const DetectorConfig& config, int lost_after_frames)
     : trackers_{FaceTracker(config, lost_after_frames), FaceTracker(config, lost_after_frames)} {}
 
+// The top of each eye's task: a failure names the eye and is counted before it goes on to the
+// loop, which stops the head and restarts.
+EyeSearch StereoFaceFinder::searchEye(int eye, const rig::Frame& frame) {
+  try {
+    toGray(frame.image, gray_[eye]);
+    return trackers_[eye].search(gray_[eye], frame.timestamp_s);
+  } catch (...) {
+    const std::string what = std::string(eye == 0 ? "left" : "right") +
+                             " eye: " + rig::describeCurrentException();
+    failures_->record(what);
+    throw std::runtime_error("face search, " + what);
+  }
+}
+
 StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   // The right eye on a second thread while this one does the left: each tracker owns its
-  // own cascade, so nothing is shared between them.
-  auto right = std::async(std::launch::async, [&] {
-    toGray(frame.right.image, gray_[1]);
-    return trackers_[1].search(gray_[1], frame.right.timestamp_s);
-  });
-  toGray(frame.left.image, gray_[0]);
-  const EyeSearch left_search = trackers_[0].search(gray_[0], frame.left.timestamp_s);
+  // own cascade, so nothing is shared between them. A failure on either side reaches the
+  // caller only after both tasks have finished (the future waits in its destructor).
+  auto right = std::async(std::launch::async, [&] { return searchEye(1, frame.right); });
+  const EyeSearch left_search = searchEye(0, frame.left);
   const EyeSearch right_search = right.get();
   const std::array<const EyeSearch*, 2> searches{&left_search, &right_search};
 

@@ -16,6 +16,7 @@
 #include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/stereo_camera.hpp"
+#include "vergence/rig/thread_guard.hpp"
 
 namespace vergence::rig {
 
@@ -38,6 +39,7 @@ class OpenCvCamera final : public CameraSource {
 
  private:
   void run(std::stop_token stop);
+  void read(std::stop_token stop);
   bool open();
   void failed(const std::string& why);
   void publish(cv::Mat image, double arrival_s);
@@ -56,6 +58,7 @@ class OpenCvCamera final : public CameraSource {
   CameraState state_;
   double rate_window_start_ = 0;
   std::uint64_t rate_window_frames_ = 0;
+  FailureLog failures_;
   std::jthread thread_;  // last: it uses everything above
 };
 

@@ -50,6 +50,8 @@ struct CameraState {
   std::optional<double> latency_s;  // nullopt: unknown
   LatencyOrigin latency_origin = LatencyOrigin::Unknown;
   double timing_uncertainty_s = 0;
+  std::uint64_t thread_failures = 0;  // exceptions caught at the top of its reader thread
+  std::string last_failure;           // the newest of them, with the thread's name
 };
 
 struct StereoCameraStatus {

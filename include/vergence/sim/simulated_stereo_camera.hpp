@@ -22,6 +22,7 @@
 #include "vergence/rig/camera_timing.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/stereo_camera.hpp"
+#include "vergence/rig/thread_guard.hpp"
 #include "vergence/sim/scene_renderer.hpp"
 #include "vergence/sim/sensor_effects.hpp"
 
@@ -77,7 +78,8 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
   std::optional<rig::StereoFrame> deliverDue(double now_s);
   void stamp(rig::Frame& frame, int eye, double exposure_s, double arrival_s) const;
   void publish(rig::StereoFrame frame);
-  void run(const std::stop_token& stop);
+  void run(std::stop_token stop);
+  void pace(std::stop_token stop);
 
   SimulatedCameraSettings settings_;
   std::shared_ptr<const SceneRenderer> renderer_;
@@ -97,6 +99,7 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
   std::optional<rig::StereoFrame> latest_;  // real time: newest frame, not yet taken
   rig::StereoCameraStatus status_;
   double last_delivery_s_ = -1;
+  rig::FailureLog failures_{"simulated cameras"};
 
   std::jthread thread_;  // last: it uses everything above
 };

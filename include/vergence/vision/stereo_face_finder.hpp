@@ -6,12 +6,14 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 
 #include <opencv2/core.hpp>
 
 #include "vergence/config/config.hpp"
 #include "vergence/rig/stereo_camera.hpp"
+#include "vergence/rig/thread_guard.hpp"
 #include "vergence/vision/face_tracker.hpp"
 #include "vergence/vision/stereo_face_chooser.hpp"
 #include "vergence/vision/subpixel_match.hpp"
@@ -38,11 +40,14 @@ class StereoFaceFinder {
  public:
   StereoFaceFinder(const DetectorConfig& config, int lost_after_frames);
 
+  // A search that throws (in either eye's task) is logged and counted with the eye named, and
+  // rethrown to the caller as std::runtime_error("face search, <eye> eye: ...").
   StereoFaces find(const rig::StereoFrame& frame);
   // The head turned: shift each eye's track by the image motion it causes.
   void shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px);
   void reset();
   bool tracking(int eye) const { return trackers_[eye].tracking(); }
+  rig::FailureRecord failures() const { return failures_->snapshot(); }
 
  private:
   // The left face as first seen: its box centre is the face point followed.
@@ -51,10 +56,13 @@ class StereoFaceFinder {
     cv::Rect2d box;
   };
   void holdLeftPoint(FaceMeasurement& left);
+  EyeSearch searchEye(int eye, const rig::Frame& frame);
 
   std::array<FaceTracker, 2> trackers_;
   std::array<cv::Mat, 2> gray_;
   std::optional<Anchor> anchor_;
+  // Shared so that the finder stays movable (it is replaced when the detector changes).
+  std::shared_ptr<rig::FailureLog> failures_ = std::make_shared<rig::FailureLog>("face search");
 };
 
 }  // namespace vergence::vision
