@@ -41,17 +41,53 @@ Check cameraCheck(const rig::StereoCameraStatus& cameras) {
   return check;
 }
 
-Check servoCheck(const rig::ServoControllerStatus& servos) {
+Check servoCheck(const loop::LoopStatus& status) {
+  const rig::ServoControllerStatus& servos = status.servo_controller;
   Check check;
   if (!servos.connected && !servos.dry_run) {
     check.add(Level::Degraded, "servos (" + servos.device + "): " + (servos.error.empty() ? "not connected" : servos.error));
   }
-  if (servos.error_bits != 0) check.add(Level::Degraded, "servos: Maestro error bits " + std::to_string(servos.error_bits));
+  if (servos.error_bits != 0) {
+    std::ostringstream reason;
+    reason << "servos: " << servos.errors_description << " (Get Errors 0x" << std::hex << servos.error_bits << ")";
+    check.add(Level::Degraded, reason.str());
+  }
+  for (const loop::StoredLimit& l : status.stored_limits) {
+    const std::string side = l.upper ? "max" : "min";
+    check.add(Level::Degraded,
+              std::string("servos: the Maestro clamps ") + jointName(l.joint) + " (channel " + std::to_string(l.channel) +
+                  ") at " + std::to_string(l.limit_qus) + " qus, its stored " + side + "imum; servos.joints." +
+                  jointName(l.joint) + "." + side + "_qus is " + std::to_string(l.configured_qus) +
+                  " (widen the channel's range in the Maestro's settings, or narrow the configuration)");
+  }
+  if (servos.writer_failures > 0 && !servos.writer_last_failure.empty()) {
+    check.add(Level::Degraded, "servos: the writer thread failed " + std::to_string(servos.writer_failures) +
+                                   " times, last: " + servos.writer_last_failure);
+  }
   return check;
 }
 
+// A failure is news for this long after the loop started again.
+constexpr double kRecentFailureS = 60;
+
 Check loopCheck(const loop::LoopStatus& status, double camera_fps, bool have_frame) {
   Check check;
+  const rig::ServoControllerStatus& servos = status.servo_controller;
+  if (servos.watchdog_tripped) {
+    std::ostringstream reason;
+    reason << "loop: no cycle completed for " << servos.loop_silent_s << " s (watchdog limit " << servos.watchdog_limit_s
+           << " s): the head is held where it was";
+    check.add(Level::Down, reason.str());
+  }
+  if (status.restarting) {
+    check.add(Level::Down, "loop: failed, the head stopped (servos.on_exit), restarting after a backoff: " +
+                               status.last_loop_failure);
+  } else if (status.loop_failures > 0 && status.last_loop_failure_age_s < kRecentFailureS) {
+    std::ostringstream reason;
+    reason << "loop: restarted " << static_cast<int>(status.last_loop_failure_age_s) << " s ago after a failure ("
+           << status.loop_failures << " so far): " << status.last_loop_failure;
+    check.add(Level::Degraded, reason.str());
+  }
   if (!have_frame) check.add(Level::Down, "loop: no frame processed yet");
   if (have_frame && status.loop_hz < 0.5 * camera_fps) {
     std::ostringstream reason;
@@ -77,7 +113,7 @@ json httpJson(const RequestCounters& requests) {
 json healthJson(Services& services, Level& overall) {
   const loop::LoopStatus status = services.loop.status();
   const Check cameras = cameraCheck(status.cameras);
-  const Check servos = servoCheck(status.servo_controller);
+  const Check servos = servoCheck(status);
   const Check loop = loopCheck(status, services.config.get().cameras.fps, services.hub.latest() != nullptr);
   overall = std::max({cameras.level, servos.level, loop.level});
   std::vector<std::string> reasons;
@@ -108,6 +144,9 @@ std::string metricsText(Services& services) {
          double(s.cameras.left.dropped + s.cameras.right.dropped));
   metric(out, "vergence_servo_commands_total", "counter", "Commands sent to the servo controller.", double(s.servo_controller.commands_sent));
   metric(out, "vergence_servo_reconnects_total", "counter", "Servo controller reconnects.", double(s.servo_controller.reconnects));
+  metric(out, "vergence_servo_watchdog_trips_total", "counter", "Times the loop went silent and the head was held.", double(s.servo_controller.watchdog_trips));
+  metric(out, "vergence_servo_targets_coalesced_total", "counter", "Targets replaced by newer ones before they were written.", double(s.servo_controller.targets_coalesced));
+  metric(out, "vergence_loop_failures_total", "counter", "Failures caught at the top of the loop thread (each stopped the head and restarted the loop).", double(s.loop_failures));
   metric(out, "vergence_fixations_total", "counter", "Geometric fixations commanded.", double(s.fixations));
   metric(out, "vergence_converged", "gauge", "1 when the fixation has settled on the target.", s.converged ? 1 : 0);
   if (s.depth_mm) metric(out, "vergence_depth_mm", "gauge", "Measured depth of the fixation point (mm).", *s.depth_mm);

@@ -3,19 +3,23 @@
 
 #include "vergence/maestro/maestro_servo_controller.hpp"
 #include "vergence/rig/opencv_stereo_camera.hpp"
+#include "vergence/rig/servo_writer.hpp"
 #include "vergence/sim/simulated_servo_controller.hpp"
 
 namespace vergence::app {
 
 HardwareRig::HardwareRig(const Config& config) {
+  std::unique_ptr<rig::ServoDevice> device;
   if (config.simulatedServos()) {
-    servos_ = std::make_unique<sim::SimulatedServoController>(config.servos, clock_,
-                                                              std::vector<sim::ServoPhysicsParams>{},
-                                                              /*dry_run=*/true);
+    device = std::make_unique<sim::SimulatedServoController>(
+        config.servos, clock_, std::vector<sim::ServoPhysicsParams>{}, /*dry_run=*/true);
   } else {
     // The driver opens the port now, and if that fails keeps retrying; the status says why.
-    servos_ = std::make_unique<maestro::MaestroServoController>(config.servos, clock_);
+    device = std::make_unique<maestro::MaestroServoController>(config.servos, clock_);
   }
+  rig::ServoWriterOptions writer;
+  writer.watchdog_s = rig::ServoWriter::watchdogLimitS(config.cameras.fps);
+  servos_ = std::make_unique<rig::ServoWriter>(std::move(device), config.servos, clock_, writer);
   cameras_ = std::make_unique<rig::OpenCvStereoCamera>(config.cameras, clock_);
 }
 

@@ -290,6 +290,23 @@ void readSim(JsonReader r, SimConfig& s) {
     br.number("square_mm", s.chessboard.square_mm, 1, 500);
     br.finish();
   }
+  if (const json* m = r.object("maestro_limits")) {
+    JsonReader mr(*m, r.pathOf("maestro_limits"));
+    for (Joint joint : kAllJoints) {
+      const json* j = mr.object(jointName(joint));
+      if (!j) continue;
+      JsonReader jr(*j, mr.pathOf(jointName(joint)));
+      StoredChannelLimits& limits = s.maestro_limits[static_cast<int>(joint)];
+      jr.integer("min_qus", limits.min_qus, 1, 16383);
+      jr.integer("max_qus", limits.max_qus, 1, 16383);
+      if (limits.min_qus >= limits.max_qus) {
+        jr.fail(jr.has("min_qus") ? "min_qus" : "max_qus",
+                std::to_string(limits.min_qus) + ".." + std::to_string(limits.max_qus) + " is not a range (min below max)");
+      }
+      jr.finish();
+    }
+    mr.finish();
+  }
   r.finish();
 }
 
@@ -434,6 +451,12 @@ json configToJson(const Config& c) {
                           {"height_mm", c.sim.target.height_mm},
                           {"show", kTargetShows[static_cast<int>(c.sim.target.show)]},
                           {"orientation_deg", c.sim.target.orientation_deg}}}};
+  json maestro_limits = json::object();
+  for (Joint joint : kAllJoints) {
+    const StoredChannelLimits& l = c.sim.maestro_limits[static_cast<int>(joint)];
+    maestro_limits[jointName(joint)] = {{"min_qus", l.min_qus}, {"max_qus", l.max_qus}};
+  }
+  sim["maestro_limits"] = maestro_limits;
   if (c.sim.noise_sigma) sim["noise_sigma"] = *c.sim.noise_sigma;
   if (c.sim.blur_sigma) sim["blur_sigma"] = *c.sim.blur_sigma;
   return {

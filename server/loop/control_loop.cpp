@@ -19,6 +19,7 @@
 #include "vergence/geometry/joint_mapping.hpp"
 #include "vergence/geometry/triangulation.hpp"
 #include "vergence/loop/loop_cycle.hpp"
+#include "vergence/rig/on_exit.hpp"
 #include "vergence/vision/stereo_face_finder.hpp"
 
 namespace vergence::loop {
@@ -31,6 +32,13 @@ bool finite(const cv::Vec3d& v) {
 
 CommandResult badRequest(const std::string& error, const std::string& detail) {
   return {CommandResult::Code::BadRequest, error, detail};
+}
+
+CommandResult busy(std::size_t queued) {
+  return {CommandResult::Code::Unavailable, "control loop busy",
+          std::to_string(queued) +
+              " commands are already waiting for the control loop (is it stalled? see "
+              "/api/health); try again"};
 }
 
 CommandResult conflict(const std::string& mode, const std::string& what) {
@@ -76,16 +84,27 @@ CommandResult validateParameters(const RuntimeParameters& p) {
 
 class ControlLoop::Impl {
  public:
-  Impl(const Config& config, rig::Rig& rig, FrameSink* sink)
-      : cycle_(config, rig, sink), mode_(config.control.mode), parameters_(parametersOf(config)) {}
+  Impl(const Config& config, rig::Rig& rig, FrameSink* sink, LoopOptions options)
+      : cycle_(config, rig, sink),
+        rig_(rig),
+        servos_config_(config.servos),
+        options_(options),
+        mode_(config.control.mode),
+        parameters_(parametersOf(config)) {}
 
   static RuntimeParameters parametersOf(const Config& config) {
     return {config.rig.baseline_mm, config.cameras.hfov_deg, config.control, config.detector};
   }
 
-  void enqueue(std::function<void(LoopCycle&)> command) {
+  // Queues `command`, and runs `also` under the same lock (the mode name and parameters change
+  // only with a command that was accepted). Unavailable when the queue is full.
+  CommandResult enqueue(std::function<void(LoopCycle&)> command,
+                        const std::function<void()>& also = {}) {
     std::lock_guard lock(queue_mutex_);
+    if (queue_.size() >= options_.max_queued_commands) return busy(queue_.size());
     queue_.push_back(std::move(command));
+    if (also) also();
+    return CommandResult::ok();
   }
 
   void drain() {
@@ -104,9 +123,11 @@ class ControlLoop::Impl {
     drain();
     if (!frame) {
       cycle_.noFrame();
+      rig_.servos().loopAlive();
       return false;
     }
     cycle_.process(*frame);
+    rig_.servos().loopAlive();
     if (feed_.hasSubscribers()) {
       feed_.publish({cycle_.status(), std::min(frame->left.timestamp_s, frame->right.timestamp_s)});
     }
@@ -118,12 +139,37 @@ class ControlLoop::Impl {
     return true;
   }
 
+  void run(std::stop_token stop) {
+    restarting_ = false;
+    while (!stop.stop_requested()) {
+      // A source that is down returns after its timeout; the loop keeps going regardless.
+      if (!step(options_.idle_timeout_s)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
+
+  // The top of the loop thread caught `what`: stop the head the configured way, and start the
+  // cycle again from neutral once the backoff is over.
+  void failed(const std::string&) {
+    restarting_ = true;
+    rig_.servos().loopStopped();  // this silence is on purpose: no watchdog
+    rig::runGuarded(failures_, [this] {
+      rig::applyOnExit(rig_.servos(), servos_config_, rig_.clock());
+    });
+    std::lock_guard lock(step_mutex_);
+    cycle_.restart();
+  }
+
   std::string mode() const {
     std::lock_guard lock(queue_mutex_);
     return mode_;
   }
 
   LoopCycle cycle_;
+  rig::Rig& rig_;
+  ServosConfig servos_config_;
+  LoopOptions options_;
+  rig::FailureLog failures_{"control loop"};
+  std::atomic<bool> restarting_{false};
   mutable std::mutex queue_mutex_;  // guards the queue, the mode name and the parameters
   std::vector<std::function<void(LoopCycle&)>> queue_;
   std::string mode_;
@@ -137,19 +183,21 @@ class ControlLoop::Impl {
   std::jthread thread_;
 };
 
-ControlLoop::ControlLoop(const Config& config, rig::Rig& rig, FrameSink* sink)
-    : impl_(std::make_unique<Impl>(config, rig, sink)) {}
+ControlLoop::ControlLoop(const Config& config, rig::Rig& rig, FrameSink* sink,
+                         LoopOptions options)
+    : impl_(std::make_unique<Impl>(config, rig, sink, options)) {}
 
 ControlLoop::~ControlLoop() { stop(); }
 
 void ControlLoop::start() {
   if (impl_->thread_.joinable()) return;
   impl_->running_ = true;
-  impl_->thread_ = std::jthread([this](std::stop_token stop) {
-    while (!stop.stop_requested()) {
-      // A source that is down returns after its timeout; the loop keeps going regardless.
-      if (!impl_->step(0.5)) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+  impl_->thread_ = std::jthread([impl = impl_.get()](std::stop_token stop) {
+    rig::runRestarting(
+        stop, impl->failures_, impl->options_.restart,
+        [impl](std::stop_token s) { impl->run(s); },
+        [impl](const std::string& what) { impl->failed(what); });
+    impl->rig_.servos().loopStopped();
   });
 }
 
@@ -218,6 +266,13 @@ bool ControlLoop::step(double timeout_s) { return impl_->step(timeout_s); }
 LoopStatus ControlLoop::status() const {
   LoopStatus status = impl_->cycle_.status();
   status.mode = impl_->mode();  // a mode change shows at once, before the loop applies it
+  // Live, not from the last cycle: a stuck loop publishes nothing, and the watchdog says so.
+  status.servo_controller = impl_->rig_.servos().status();
+  const rig::FailureRecord failures = impl_->failures_.snapshot();
+  status.loop_failures = failures.count;
+  status.last_loop_failure = failures.last;
+  status.last_loop_failure_age_s = failures.last_age_s;
+  status.restarting = impl_->restarting_;
   return status;
 }
 
@@ -234,26 +289,22 @@ CommandResult ControlLoop::setMode(const std::string& mode) {
   if (std::find(modes.begin(), modes.end(), mode) == modes.end()) {
     return badRequest("unknown mode '" + mode + "'", "valid modes: " + modeList());
   }
-  {
-    std::lock_guard lock(impl_->queue_mutex_);
-    impl_->mode_ = mode;
-    impl_->parameters_.control.mode = mode;
-  }
-  impl_->enqueue([mode](LoopCycle& cycle) { cycle.setMode(mode); });
-  return CommandResult::ok();
+  return impl_->enqueue([mode](LoopCycle& cycle) { cycle.setMode(mode); },
+                        [&] {
+                          impl_->mode_ = mode;
+                          impl_->parameters_.control.mode = mode;
+                        });
 }
 
 CommandResult ControlLoop::jog(Joint joint, double delta_deg) {
   if (!std::isfinite(delta_deg)) return badRequest("bad delta_deg", "must be a finite number");
   const std::string mode = impl_->mode();
   if (mode != "manual") return conflict(mode, "jog");
-  impl_->enqueue([joint, delta_deg](LoopCycle& cycle) { cycle.jog(joint, delta_deg); });
-  return CommandResult::ok();
+  return impl_->enqueue([joint, delta_deg](LoopCycle& cycle) { cycle.jog(joint, delta_deg); });
 }
 
 CommandResult ControlLoop::recenter() {
-  impl_->enqueue([](LoopCycle& cycle) { cycle.recenter(); });
-  return CommandResult::ok();
+  return impl_->enqueue([](LoopCycle& cycle) { cycle.recenter(); });
 }
 
 CommandResult ControlLoop::lookAt(const cv::Vec3d& point_mm) {
@@ -261,8 +312,7 @@ CommandResult ControlLoop::lookAt(const cv::Vec3d& point_mm) {
   if (point_mm[2] <= 0) return badRequest("bad point", "z must be in front of the head (> 0)");
   const std::string mode = impl_->mode();
   if (mode != "manual") return conflict(mode, "look at");
-  impl_->enqueue([point_mm](LoopCycle& cycle) { cycle.lookAt(point_mm); });
-  return CommandResult::ok();
+  return impl_->enqueue([point_mm](LoopCycle& cycle) { cycle.lookAt(point_mm); });
 }
 
 CommandResult ControlLoop::lookAtPixel(geometry::Eye eye, cv::Point2d pixel,
@@ -276,9 +326,8 @@ CommandResult ControlLoop::lookAtPixel(geometry::Eye eye, cv::Point2d pixel,
   }
   const std::string mode = impl_->mode();
   if (mode != "manual") return conflict(mode, "look at");
-  impl_->enqueue(
+  return impl_->enqueue(
       [eye, pixel, depth_mm](LoopCycle& cycle) { cycle.lookAtPixel(eye, pixel, depth_mm); });
-  return CommandResult::ok();
 }
 
 CommandResult ControlLoop::fixate() {
@@ -287,8 +336,7 @@ CommandResult ControlLoop::fixate() {
     return {CommandResult::Code::Conflict, "fixate needs geometric mode",
             "the head is in " + mode + " mode"};
   }
-  impl_->enqueue([](LoopCycle& cycle) { cycle.requestFixation(); });
-  return CommandResult::ok();
+  return impl_->enqueue([](LoopCycle& cycle) { cycle.requestFixation(); });
 }
 
 CommandResult ControlLoop::setRuntimeParameters(const RuntimeParameters& parameters) {
@@ -298,16 +346,15 @@ CommandResult ControlLoop::setRuntimeParameters(const RuntimeParameters& paramet
   } catch (const std::exception& e) {
     return badRequest("bad detector.cascade", e.what());
   }
-  {
-    std::lock_guard lock(impl_->queue_mutex_);
-    impl_->parameters_ = parameters;
-    impl_->mode_ = parameters.control.mode;
-  }
-  impl_->enqueue([parameters](LoopCycle& cycle) {
-    cycle.setParameters(parameters.baseline_mm, parameters.hfov_deg, parameters.control,
-                        parameters.detector);
-  });
-  return CommandResult::ok();
+  return impl_->enqueue(
+      [parameters](LoopCycle& cycle) {
+        cycle.setParameters(parameters.baseline_mm, parameters.hfov_deg, parameters.control,
+                            parameters.detector);
+      },
+      [&] {
+        impl_->parameters_ = parameters;
+        impl_->mode_ = parameters.control.mode;
+      });
 }
 
 RuntimeParameters ControlLoop::runtimeParameters() const {

@@ -32,6 +32,7 @@ LoopCycle::LoopCycle(const Config& config, rig::Rig& rig, FrameSink* sink)
       controller_(control::makeController(config.control.mode, context_)),
       finder_(config.detector, config.control.lost_after_frames),
       settle_(config.servos, config.control.settle_margin_s),
+      readback_(config.servos),
       width_(rig.cameras().width()),
       height_(rig.cameras().height()) {
   if (!controller_) controller_ = control::makeController("manual", context_);
@@ -81,6 +82,27 @@ void LoopCycle::send(const rig::JointPositions& targets) {
   // The controller clamps too; what it sent is what the head will do.
   targets_ = rig_.servos().lastTargets();
   settle_.commanded(targets_, rig_.clock().now());
+  readings_.clear();
+  converged_ = false;
+}
+
+// The head is not where the loop believed (a stored limit of the Maestro, or the watchdog's
+// hold): its real pulses become the targets, so angles, depth and the next command start from
+// there; readings taken meanwhile described another head.
+void LoopCycle::adopt(const PulseReadback::Adoption& actual) {
+  targets_ = actual.positions;
+  readback_.narrow(config_.servos);
+  settle_.reset(targets_, rig_.clock().now());
+  readings_.clear();
+  converged_ = false;
+}
+
+void LoopCycle::restart() {
+  started_ = false;
+  pending_return_.reset();
+  controller_->reset();
+  finder_.reset();
+  readback_.restart();
   readings_.clear();
   converged_ = false;
 }
@@ -244,9 +266,15 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     loop_hz_ = loop_hz_ > 0 ? 0.9 * loop_hz_ + 0.1 * hz : hz;
   }
   last_frame_time_ = exposure;
+  const double next_exposure = exposure + 1.0 / config_.cameras.fps;
+  if (auto actual = readback_.update(rig_.servos(), targets_, settle_.settledAt(exposure),
+                                     settle_.settledAt(next_exposure))) {
+    adopt(*actual);
+  }
   // Frames exposed while the horns may still move show the head somewhere it is not
-  // commanded to be: stream them, do not control from them.
-  if (!settle_.settledAt(exposure)) {
+  // commanded to be, and until the pulses are read back it may not be where it was sent:
+  // stream them, do not control from them.
+  if (!settle_.settledAt(exposure) || readback_.confirming()) {
     ++skipped_;
     publish(frame, exposure, false);
     return;
@@ -328,6 +356,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.cameras = rig_.cameras().status();
   s.frames_dropped = s.cameras.left.dropped + s.cameras.right.dropped;
   s.servo_controller = rig_.servos().status();
+  s.stored_limits = readback_.limits();
   {
     std::lock_guard lock(status_mutex_);
     s.match_score = status_.match_score;

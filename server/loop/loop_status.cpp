@@ -34,7 +34,38 @@ nlohmann::json cameraJson(const rig::CameraState& c) {
           {"timestamp_detail", c.timestamp_detail},
           {"latency_ms", c.latency_s ? nlohmann::json(1000.0 * *c.latency_s) : nlohmann::json(nullptr)},
           {"latency_origin", rig::latencyOriginName(c.latency_origin)},
-          {"timing_uncertainty_ms", 1000.0 * c.timing_uncertainty_s}};
+          {"timing_uncertainty_ms", 1000.0 * c.timing_uncertainty_s},
+          {"thread_failures", c.thread_failures},
+          {"last_failure", c.last_failure}};
+}
+
+nlohmann::json storedLimitJson(const StoredLimit& l) {
+  return {{"joint", jointName(l.joint)},        {"channel", l.channel},
+          {"side", l.upper ? "max" : "min"},      {"limit_qus", l.limit_qus},
+          {"commanded_qus", l.commanded_qus},    {"configured_qus", l.configured_qus}};
+}
+
+nlohmann::json servoControllerJson(const rig::ServoControllerStatus& sc,
+                                   const std::vector<StoredLimit>& limits) {
+  nlohmann::json stored = nlohmann::json::array();
+  for (const StoredLimit& l : limits) stored.push_back(storedLimitJson(l));
+  return {{"device", sc.device},
+          {"connected", sc.connected},
+          {"dry_run", sc.dry_run},
+          {"error", sc.error},
+          {"commands_sent", sc.commands_sent},
+          {"error_bits", sc.error_bits},
+          {"errors", sc.errors},
+          {"errors_description", sc.errors_description},
+          {"errors_seen_bits", sc.errors_seen_bits},
+          {"error_polls", sc.error_polls},
+          {"reconnects", sc.reconnects},
+          {"targets_handed", sc.targets_handed},
+          {"targets_coalesced", sc.targets_coalesced},
+          {"readbacks", sc.readbacks},
+          {"writer_failures", sc.writer_failures},
+          {"writer_last_failure", sc.writer_last_failure},
+          {"stored_limits", stored}};
 }
 
 }  // namespace
@@ -81,14 +112,17 @@ nlohmann::json toJson(const LoopStatus& s) {
         {"right", cameraJson(s.cameras.right)},
         {"skew_ms", 1000.0 * s.cameras.last_skew_s},
         {"simulated", s.cameras.simulated}}},
-      {"servo_controller",
-       {{"device", sc.device},
-        {"connected", sc.connected},
-        {"dry_run", sc.dry_run},
-        {"error", sc.error},
-        {"commands_sent", sc.commands_sent},
-        {"error_bits", sc.error_bits},
-        {"reconnects", sc.reconnects}}},
+      {"servo_controller", servoControllerJson(sc, s.stored_limits)},
+      {"watchdog",
+       {{"limit_s", sc.watchdog_limit_s},
+        {"tripped", sc.watchdog_tripped},
+        {"trips", sc.watchdog_trips},
+        {"loop_silent_s", sc.loop_silent_s}}},
+      {"loop_failures",
+       {{"count", s.loop_failures},
+        {"last", s.last_loop_failure},
+        {"age_s", s.last_loop_failure_age_s},
+        {"restarting", s.restarting}}},
   };
 }
 

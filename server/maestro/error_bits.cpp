@@ -50,4 +50,12 @@ std::string describeErrors(std::uint16_t bits) {
   return text;
 }
 
+void noteErrors(rig::ServoControllerStatus& status, std::uint16_t bits) {
+  status.error_bits = bits;
+  status.errors = errorNames(bits);
+  status.errors_description = describeErrors(bits);
+  status.errors_seen_bits |= bits;
+  ++status.error_polls;
+}
+
 }  // namespace vergence::maestro

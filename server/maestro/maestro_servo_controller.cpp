@@ -135,8 +135,7 @@ std::optional<std::uint16_t> MaestroServoController::readErrors() {
   if (!reply) return std::nullopt;
   const std::uint16_t bits = decodeErrors((*reply)[0], (*reply)[1]);
   std::lock_guard lock(state_mutex_);
-  status_.error_bits = bits;
-  if (bits != 0) status_.error = describeErrors(bits);
+  noteErrors(status_, bits);
   return bits;
 }
 

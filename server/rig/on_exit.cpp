@@ -13,7 +13,7 @@ constexpr double kSettleMarginS = 0.1;
 
 // Get Position tells when the pulses have arrived (speed limits ramp them); the horns follow
 // at their own slew rate, which no command reports, so that part is estimated.
-void moveToNeutralAndWait(ServoController& servos, const ServosConfig& config, const Clock& clock) {
+void moveToNeutralAndWait(ServoDevice& servos, const ServosConfig& config, const Clock& clock) {
   const JointPositions before = servos.lastTargets();
   JointPositions neutral{};
   double horn_travel_s = 0;
@@ -41,7 +41,7 @@ void moveToNeutralAndWait(ServoController& servos, const ServosConfig& config, c
 }
 }  // namespace
 
-void applyOnExit(ServoController& servos, const ServosConfig& config, const Clock& clock) {
+void applyOnExit(ServoDevice& servos, const ServosConfig& config, const Clock& clock) {
   switch (config.on_exit) {
     case OnExit::Hold:
       return;
@@ -52,6 +52,12 @@ void applyOnExit(ServoController& servos, const ServosConfig& config, const Cloc
       servos.relax();
       return;
   }
+}
+
+void applyOnExit(ServoController& servos, const ServosConfig& config, const Clock& clock) {
+  // Hold too goes through the writer: a target handed over but not yet written is dropped,
+  // so the head stays where it is.
+  servos.withDevice([&](ServoDevice& device) { applyOnExit(device, config, clock); });
 }
 
 }  // namespace vergence::rig

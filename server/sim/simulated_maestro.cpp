@@ -27,6 +27,7 @@ SimulatedMaestro::SimulatedMaestro(const rig::Clock& clock,
 
 std::vector<std::uint8_t> SimulatedMaestro::receive(std::span<const std::uint8_t> bytes) {
   std::lock_guard lock(mutex_);
+  if (observer_) observer_(bytes);
   advanceLocked(clock_.now());
   const std::uint64_t errors_before = decoder_.protocolErrors();
   const std::vector<maestro::DecodedCommand> commands = decoder_.feed(bytes);
@@ -144,6 +145,16 @@ bool SimulatedMaestro::hornMoving(int channel) const {
   advanceLocked(clock_.now());
   params(channel);  // throws on a channel it does not have
   return channels_[channel].hornMoving();
+}
+
+void SimulatedMaestro::setByteObserver(ByteObserver observer) {
+  std::lock_guard lock(mutex_);
+  observer_ = std::move(observer);
+}
+
+void SimulatedMaestro::raiseErrors(std::uint16_t bits) {
+  std::lock_guard lock(mutex_);
+  errors_ |= bits;
 }
 
 std::uint16_t SimulatedMaestro::errors() const {

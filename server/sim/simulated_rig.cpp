@@ -38,13 +38,16 @@ std::shared_ptr<const SceneRenderer> makeRenderer(const Config& config,
       profile.trueOpticalCentreAheadMm(config.rig), ChessboardTarget(config.sim.chessboard));
 }
 
-// The Maestro's channels from the joints, with the deadband the profile says the horns have.
-std::vector<ServoPhysicsParams> channelPhysics(const ServosConfig& servos,
-                                               const ErrorProfile& profile) {
+// The Maestro's channels from the joints, with the deadband the profile says the horns have
+// and the limits stored in the Maestro's settings.
+std::vector<ServoPhysicsParams> channelPhysics(const Config& config, const ErrorProfile& profile) {
+  const ServosConfig& servos = config.servos;
   std::vector<ServoPhysicsParams> channels = SimulatedServoController::channelParams(servos);
   for (Joint joint : kAllJoints) {
-    channels[static_cast<std::size_t>(servos.joint(joint).channel)].deadband_qus =
-        profile.deadband_qus[static_cast<int>(joint)];
+    ServoPhysicsParams& channel = channels[static_cast<std::size_t>(servos.joint(joint).channel)];
+    channel.deadband_qus = profile.deadband_qus[static_cast<int>(joint)];
+    channel.min_qus = config.sim.maestro_limits[static_cast<int>(joint)].min_qus;
+    channel.max_qus = config.sim.maestro_limits[static_cast<int>(joint)].max_qus;
   }
   return channels;
 }
@@ -71,8 +74,15 @@ SimulatedRig::SimulatedRig(const Config& config)
     simulated_clock_ = std::make_unique<rig::SimulatedClock>();
     clock_ = simulated_clock_.get();
   }
-  servos_ = std::make_unique<SimulatedServoController>(config.servos, *clock_,
-                                                       channelPhysics(config.servos, profile_));
+  auto servos = std::make_unique<SimulatedServoController>(config.servos, *clock_,
+                                                            channelPhysics(config, profile_));
+  servos_ = servos.get();
+  // Stepped, the writer works on the loop's thread: the simulated clock stands still while a
+  // command is written, as if the serial line were infinitely fast, and the run repeats.
+  rig::ServoWriterOptions writer;
+  writer.threaded = !stepped();
+  writer.watchdog_s = stepped() ? 0.0 : rig::ServoWriter::watchdogLimitS(config.cameras.fps);
+  writer_ = std::make_unique<rig::ServoWriter>(std::move(servos), config.servos, *clock_, writer);
   target_ = std::make_unique<TargetMotion>(config.sim.target, config.sim.seed, clock_->now());
   renderer_ = makeRenderer(config, profile_);
   SimulatedCameraSettings settings;
@@ -92,8 +102,9 @@ SimulatedRig::SimulatedRig(const Config& config)
 }
 
 SimulatedRig::~SimulatedRig() {
-  cameras_.reset();
-}  // stop rendering before anything it reads goes
+  cameras_.reset();  // stop rendering before anything it reads goes
+  writer_.reset();
+}
 
 geometry::HeadAngles SimulatedRig::physicalAngles(double time_s) const {
   std::array<double, 4> horns{};

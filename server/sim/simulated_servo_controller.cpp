@@ -83,9 +83,9 @@ std::optional<std::uint16_t> SimulatedServoController::readErrors() {
   std::lock_guard lock(mutex_);
   const auto reply = transact(maestro::encodeGetErrors(maestro::framingOf(config_)));
   if (reply.size() != maestro::kErrorsReplyBytes) return std::nullopt;
-  status_.error_bits = maestro::decodeErrors(reply[0], reply[1]);
-  if (status_.error_bits != 0) status_.error = maestro::describeErrors(status_.error_bits);
-  return status_.error_bits;
+  const std::uint16_t bits = maestro::decodeErrors(reply[0], reply[1]);
+  maestro::noteErrors(status_, bits);
+  return bits;
 }
 
 rig::JointPositions SimulatedServoController::lastTargets() const {

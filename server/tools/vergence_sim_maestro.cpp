@@ -12,7 +12,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vergence/rig/clock.hpp"
@@ -31,13 +33,26 @@ struct Options {
   double slew_deg_s = 500;
   double deadband_qus = 0;
   int device_number = 12;
+  std::map<int, std::pair<int, int>> limits;  // channel -> stored min, max (qus)
 };
+
+// "CH:MIN:MAX", e.g. "0:4500:7500".
+bool parseLimits(const std::string& value, Options& options) {
+  int channel = -1, min = 0, max = 0;
+  char tail = 0;
+  if (std::sscanf(value.c_str(), "%d:%d:%d%c", &channel, &min, &max, &tail) != 3) return false;
+  if (channel < 0 || channel > 23 || min < 1 || max > 16383 || min >= max) return false;
+  options.limits[channel] = {min, max};
+  return true;
+}
 
 const char* kUsage =
     "usage: vergence-sim-maestro --link PATH [--channels 6] [--slew-deg-s 500] [--deadband-qus 0]\n"
-    "                            [--device-number 12]\n"
+    "                            [--device-number 12] [--limits CH:MIN:MAX ...]\n"
     "Serves a simulated Pololu Maestro (compact and Pololu protocols) on a pseudo-terminal and\n"
-    "symlinks its slave side to PATH until SIGINT or SIGTERM; the link is removed on exit.\n";
+    "symlinks its slave side to PATH until SIGINT or SIGTERM; the link is removed on exit.\n"
+    "--limits stores a channel's range in its settings (qus; default 3968:8000, 992..2000 us):\n"
+    "like a real Maestro it clamps every target to it and says nothing.\n";
 
 bool parse(int argc, char** argv, Options& options) {
   for (int i = 1; i < argc; ++i) {
@@ -62,6 +77,13 @@ bool parse(int argc, char** argv, Options& options) {
         options.deadband_qus = std::stod(value);
       else if (arg == "--device-number")
         options.device_number = std::stoi(value);
+      else if (arg == "--limits") {
+        if (!parseLimits(value, options)) {
+          std::cerr << "vergence-sim-maestro: --limits " << value
+                    << ": needs CH:MIN:MAX, channel 0..23, 1 <= MIN < MAX <= 16383\n";
+          return false;
+        }
+      }
       else {
         std::cerr << "vergence-sim-maestro: unknown option " << arg << "\n" << kUsage;
         return false;
@@ -80,6 +102,13 @@ bool parse(int argc, char** argv, Options& options) {
     std::cerr
         << "vergence-sim-maestro: channels must be 1..24, slew positive, deadband not negative\n";
     return false;
+  }
+  for (const auto& [channel, range] : options.limits) {
+    if (channel >= options.channels) {
+      std::cerr << "vergence-sim-maestro: --limits for channel " << channel << ", but there are "
+                << options.channels << " channels\n";
+      return false;
+    }
   }
   return true;
 }
@@ -155,11 +184,14 @@ int main(int argc, char** argv) {
   vergence::sim::ServoPhysicsParams params;
   params.slew_deg_s = options.slew_deg_s;
   params.deadband_qus = options.deadband_qus;
+  std::vector<vergence::sim::ServoPhysicsParams> channels(
+      static_cast<std::size_t>(options.channels), params);
+  for (const auto& [channel, range] : options.limits) {
+    channels[static_cast<std::size_t>(channel)].min_qus = range.first;
+    channels[static_cast<std::size_t>(channel)].max_qus = range.second;
+  }
   vergence::rig::SteadyClock clock;
-  vergence::sim::SimulatedMaestro maestro(clock,
-                                          std::vector<vergence::sim::ServoPhysicsParams>(
-                                              static_cast<std::size_t>(options.channels), params),
-                                          options.device_number);
+  vergence::sim::SimulatedMaestro maestro(clock, std::move(channels), options.device_number);
 
   std::cout << "vergence-sim-maestro: " << options.channels << " channels on " << options.link
             << " -> " << name << std::endl;

@@ -35,10 +35,11 @@ class UnpluggedCameras : public rig::StereoCamera {
   }
   rig::StereoCameraStatus status() const override {
     rig::StereoCameraStatus status;
-    for (auto [state, device] : {std::pair{&status.left, "/dev/video8"}, std::pair{&status.right, "/dev/video9"}}) {
-      state->source = device;
-      state->error = "unplugged";
-      state->reopen_attempts = 1;
+    for (auto [camera, source] : {std::pair{&status.left, "/dev/video8"}, std::pair{&status.right, "/dev/video9"}}) {
+      camera->source = source;
+      camera->ok = false;
+      camera->error = "unplugged";
+      camera->reopen_attempts = 1;
     }
     return status;
   }

@@ -75,7 +75,8 @@ TEST_F(MaestroControllerTest, DecodesPositionMovingAndErrors) {
   ASSERT_TRUE(bits.has_value());
   EXPECT_EQ(errorNames(*bits), (std::vector<std::string>{"serial_protocol", "script_stack"}));
   EXPECT_EQ(servos.status().error_bits, *bits);
-  EXPECT_EQ(servos.status().error, "the Maestro reports: serial_protocol, script_stack");
+  EXPECT_EQ(servos.status().errors_description, "the Maestro reports: serial_protocol, script_stack");
+  EXPECT_TRUE(servos.status().error.empty()) << servos.status().error;  // an I/O error is another thing
 }
 
 TEST_F(MaestroControllerTest, SilentDeviceIsAnErrorNotAHang) {

@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -56,6 +57,27 @@ class PtyPeer {
     std::lock_guard lock(mutex_);
     errors_ = bits;
   }
+  // While held, replies are kept back (a device that takes its time, for as long as the test
+  // wants); releasing sends them all.
+  void holdReplies(bool hold) {
+    std::vector<std::uint8_t> late;
+    {
+      std::lock_guard lock(mutex_);
+      hold_ = hold;
+      if (!hold) late.swap(held_);
+    }
+    if (!late.empty() && ::write(master_, late.data(), late.size()) < 0) return;
+  }
+  // Every command decoded so far, in order.
+  std::vector<maestro::DecodedCommand> commands() {
+    std::lock_guard lock(mutex_);
+    return commands_;
+  }
+  // Waits (bounded) until `predicate(commands())` holds.
+  bool waitForCommands(const std::function<bool(const std::vector<maestro::DecodedCommand>&)>& predicate) {
+    std::unique_lock lock(mutex_);
+    return cv_.wait_for(lock, std::chrono::seconds(10), [&] { return predicate(commands_); });
+  }
 
   // Everything received once at least `count` bytes are in (or after a generous bound).
   std::vector<std::uint8_t> waitForBytes(std::size_t count) {
@@ -70,6 +92,7 @@ class PtyPeer {
   void clear() {
     std::lock_guard lock(mutex_);
     received_.clear();
+    commands_.clear();
   }
   // Takes what has arrived, waiting for exactly `count` bytes.
   std::vector<std::uint8_t> take(std::size_t count) {
@@ -104,8 +127,14 @@ class PtyPeer {
         std::lock_guard lock(mutex_);
         received_.insert(received_.end(), buffer.begin(), buffer.begin() + n);
         for (const auto& command :
-             decoder_.feed(std::span(buffer.data(), static_cast<std::size_t>(n))))
+             decoder_.feed(std::span(buffer.data(), static_cast<std::size_t>(n)))) {
+          commands_.push_back(command);
           answer(command, reply);
+        }
+        if (hold_) {
+          held_.insert(held_.end(), reply.begin(), reply.end());
+          reply.clear();
+        }
       }
       cv_.notify_all();
       if (!reply.empty() && ::write(master_, reply.data(), reply.size()) < 0) continue;
@@ -135,6 +164,9 @@ class PtyPeer {
   std::mutex mutex_;
   std::condition_variable cv_;
   std::vector<std::uint8_t> received_;
+  std::vector<maestro::DecodedCommand> commands_;
+  bool hold_ = false;
+  std::vector<std::uint8_t> held_;
   maestro::CommandDecoder decoder_;
   std::array<int, 24> positions_{};
   bool moving_ = false;

@@ -176,8 +176,12 @@ TEST(SimServoController, ReadErrorsDecodesTheSimulatedMaestrosBits) {
   SimulatedServoController servos(fourJoints(), clock);
   servos.maestro().receive(Bytes{0x12});  // a stray byte on the line
   EXPECT_EQ(servos.readErrors(), maestro::errorMask(maestro::ErrorBit::SerialProtocol));
-  EXPECT_EQ(servos.status().error, "the Maestro reports: serial_protocol");
+  EXPECT_EQ(servos.status().errors_description, "the Maestro reports: serial_protocol");
+  EXPECT_EQ(servos.status().errors, std::vector<std::string>{"serial_protocol"});
   EXPECT_EQ(servos.readErrors(), 0);  // read, and so cleared
+  EXPECT_EQ(servos.status().error_bits, 0);
+  EXPECT_TRUE(servos.status().errors_description.empty());
+  EXPECT_EQ(servos.status().errors_seen_bits, maestro::errorMask(maestro::ErrorBit::SerialProtocol));
 }
 
 }  // namespace

@@ -142,6 +142,13 @@ struct SimChessboardConfig {
   double square_mm = 25;
 };
 
+// The range a Maestro channel keeps in its own settings; it clamps every target to it,
+// silently. The factory default is 992..2000 us.
+struct StoredChannelLimits {
+  int min_qus = 3968;
+  int max_qus = 8000;
+};
+
 struct SimConfig {
   std::string profile = "ideal";  // ideal | seed-like
   unsigned seed = 1;
@@ -155,6 +162,7 @@ struct SimConfig {
   double face_width_mm = 150;     // the detector's box on the billboard
   SimChessboardConfig chessboard;
   SimTargetConfig target;
+  std::array<StoredChannelLimits, 4> maestro_limits{};  // per joint, on its channel
 };
 
 // What must outlive the process (calibration, recordings, a generated token) lives under one

@@ -1,6 +1,9 @@
 // The control thread: capture -> detect -> control -> command, once per stereo frame.
-// Readers (HTTP, streams) take snapshots; commands from them are queued and applied by the
-// loop thread between cycles, so nothing outside ever holds the loop's lock across I/O.
+// Readers (HTTP, streams) take snapshots; commands from them are queued (a bounded queue: full,
+// a command answers Unavailable) and applied by the loop thread between cycles, so nothing
+// outside ever holds the loop's lock across I/O. A failure escaping a cycle is caught at the top
+// of the thread: the head stops the configured way (servos.on_exit), the status and the health
+// say so, and after a backoff the loop starts again from neutral.
 #pragma once
 
 #include <memory>
@@ -18,6 +21,7 @@
 #include "vergence/loop/loop_status.hpp"
 #include "vergence/loop/status_feed.hpp"
 #include "vergence/rig/rig.hpp"
+#include "vergence/rig/thread_guard.hpp"
 
 namespace vergence::loop {
 
@@ -39,9 +43,15 @@ struct RuntimeParameters {
   DetectorConfig detector;
 };
 
+struct LoopOptions {
+  std::size_t max_queued_commands = 64;  // well above a held jog key between two cycles
+  rig::RestartPolicy restart{1.0, 30.0, 30.0};
+  double idle_timeout_s = 0.2;  // a cycle without a frame: below the watchdog's 0.5 s
+};
+
 class ControlLoop {
  public:
-  ControlLoop(const Config& config, rig::Rig& rig, FrameSink* sink);
+  ControlLoop(const Config& config, rig::Rig& rig, FrameSink* sink, LoopOptions options = {});
   ~ControlLoop();
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
@@ -50,7 +60,7 @@ class ControlLoop {
   void start();
   void stop();
   // One cycle on the caller's thread (stepped simulation, tests, experiments). False when no
-  // stereo frame came within the timeout.
+  // stereo frame came within the timeout. A failure here reaches the caller.
   bool step(double timeout_s = 1.0);
 
   LoopStatus status() const;

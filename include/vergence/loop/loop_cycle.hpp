@@ -19,6 +19,7 @@
 #include "vergence/geometry/head_calibration.hpp"
 #include "vergence/loop/frame_sink.hpp"
 #include "vergence/loop/loop_status.hpp"
+#include "vergence/loop/pulse_readback.hpp"
 #include "vergence/rig/rig.hpp"
 #include "vergence/vision/stereo_face_finder.hpp"
 
@@ -46,6 +47,10 @@ class LoopCycle {
   void setParameters(double baseline_mm, double hfov_deg, const ControlConfig& control,
                      const DetectorConfig& detector);
 
+  // After a failure: the next frame starts from neutral again, with fresh tracks and
+  // controller (the state the failure left may be half updated).
+  void restart();
+
   bool insideImage(cv::Point2d pixel) const;
   double framesPerSecond() const { return config_.cameras.fps; }
   LoopStatus status() const;
@@ -55,6 +60,7 @@ class LoopCycle {
   void ensureStarted();
   void rebuildContext();
   void send(const rig::JointPositions& targets);
+  void adopt(const PulseReadback::Adoption& actual);
   void commandAngles(const geometry::HeadAngles& angles);
   void apply(const control::ControlCommand& command, const vision::StereoFaces& faces);
   void shiftTracks(const vision::StereoFaces& faces, const geometry::HeadAngles& from,
@@ -72,6 +78,7 @@ class LoopCycle {
   std::unique_ptr<control::Controller> controller_;
   vision::StereoFaceFinder finder_;
   control::SettleModel settle_;
+  PulseReadback readback_;
   int width_, height_;
 
   bool started_ = false;

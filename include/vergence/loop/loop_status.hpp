@@ -26,6 +26,17 @@ struct JointStatus {
   std::uint64_t moves = 0;      // commands that changed this joint's target
 };
 
+// A channel limit stored in the Maestro's own settings, found by reading the pulses back: the
+// Maestro sent limit_qus where the loop asked for commanded_qus.
+struct StoredLimit {
+  Joint joint = Joint::Pan;
+  int channel = 0;
+  int limit_qus = 0;
+  bool upper = true;         // its maximum (else its minimum)
+  int commanded_qus = 0;
+  int configured_qus = 0;    // the configuration's max_qus (min_qus) for the joint
+};
+
 struct DepthSample {
   double time_s = 0;
   double depth_mm = 0;         // general triangulation incl. residual disparity
@@ -57,7 +68,15 @@ struct LoopStatus {
   double last_command_s = 0;         // when targets were last sent (rig clock)
   std::optional<double> match_score; // stereo patch correlation when disparity was refined
   rig::StereoCameraStatus cameras;
-  rig::ServoControllerStatus servo_controller;
+  rig::ServoControllerStatus servo_controller;  // read live, even while the loop is stuck
+  std::vector<StoredLimit> stored_limits;       // the Maestro clamps these joints
+
+  // Failures caught at the top of the loop thread: each stopped the head (servos.on_exit)
+  // and the loop started again after a backoff.
+  std::uint64_t loop_failures = 0;
+  std::string last_loop_failure;
+  double last_loop_failure_age_s = -1;  // -1: none yet
+  bool restarting = false;              // stopped after a failure, waiting for the backoff
 };
 
 // The contract's /api/status document (and extensions).

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "vergence/rig/servo_controller.hpp"
+
 namespace vergence::maestro {
 
 enum class ErrorBit : int {
@@ -31,5 +33,7 @@ const char* errorBitName(ErrorBit bit);
 std::vector<std::string> errorNames(std::uint16_t bits);
 // "the Maestro reports: serial_protocol, script_stack" for a status line; empty for 0.
 std::string describeErrors(std::uint16_t bits);
+// A Get Errors reply into a status (the real and the simulated controller report alike).
+void noteErrors(rig::ServoControllerStatus& status, std::uint16_t bits);
 
 }  // namespace vergence::maestro

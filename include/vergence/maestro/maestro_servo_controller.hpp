@@ -1,6 +1,7 @@
 // The real head's servo controller: a Pololu Maestro on a tty. Targets are clamped to the
 // joints' limits before encoding; when the device vanishes (USB unplugged) it says so in
 // status() and reopens it with backoff on later calls, then re-sends limits and targets.
+// A blocking device: the servo writer thread (rig::ServoWriter) is what calls it.
 #pragma once
 
 #include <memory>
@@ -12,7 +13,7 @@
 #include "vergence/maestro/serial_error.hpp"
 #include "vergence/maestro/serial_port.hpp"
 #include "vergence/rig/clock.hpp"
-#include "vergence/rig/servo_controller.hpp"
+#include "vergence/rig/servo_device.hpp"
 
 namespace vergence::maestro {
 
@@ -21,7 +22,7 @@ struct ReconnectPolicy {
   double max_backoff_s = 5.0;      // doubling up to this
 };
 
-class MaestroServoController final : public rig::ServoController {
+class MaestroServoController final : public rig::ServoDevice {
  public:
   // Tries to open config.device at once; if that fails the controller still exists, says why
   // in status(), and retries on later calls (no thread: each call checks the backoff).
@@ -35,8 +36,7 @@ class MaestroServoController final : public rig::ServoController {
   rig::JointPositions lastTargets() const override;
   rig::ServoControllerStatus status() const override;
 
-  // Get Errors; the bits also land in status().error_bits.
-  std::optional<std::uint16_t> readErrors();
+  std::optional<std::uint16_t> readErrors() override;
   // What servos.on_exit asks for at shutdown, called by the owner: off = pulses off;
   // neutral = neutral, wait (bounded) for the pulses and then the horns to arrive, then off;
   // hold = leave the pulses on where they are.

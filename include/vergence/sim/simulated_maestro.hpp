@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <span>
 #include <vector>
@@ -25,6 +26,13 @@ class SimulatedMaestro {
 
   // Bytes as they arrive on the serial line (any split); returns the reply bytes, if any.
   std::vector<std::uint8_t> receive(std::span<const std::uint8_t> bytes);
+
+  // Sees every byte received, as it arrives, before it is executed (tests decode the stream
+  // a driver wrote). Called under the Maestro's lock: it must not call back into it.
+  using ByteObserver = std::function<void(std::span<const std::uint8_t>)>;
+  void setByteObserver(ByteObserver observer);
+  // Sets error bits as the device would on a fault (Get Errors reports and clears them).
+  void raiseErrors(std::uint16_t bits);
 
   int channelCount() const { return static_cast<int>(channels_.size()); }
   // At clock.now(); hornPositionAt for an explicit time (an exposure time, say). Time only
@@ -53,6 +61,7 @@ class SimulatedMaestro {
   maestro::CommandDecoder decoder_;
   std::uint16_t errors_ = 0;
   std::uint64_t commands_ = 0;
+  ByteObserver observer_;
 };
 
 }  // namespace vergence::sim

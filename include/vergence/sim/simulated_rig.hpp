@@ -8,6 +8,7 @@
 #include "vergence/config/config.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/rig.hpp"
+#include "vergence/rig/servo_writer.hpp"
 #include "vergence/rig/simulation_control.hpp"
 #include "vergence/sim/error_profile.hpp"
 #include "vergence/sim/scene_renderer.hpp"
@@ -27,7 +28,7 @@ class SimulatedRig final : public rig::Rig, public rig::SimulationControl {
 
   rig::Clock& clock() override { return *clock_; }
   rig::StereoCamera& cameras() override { return *cameras_; }
-  rig::ServoController& servos() override { return *servos_; }
+  rig::ServoController& servos() override { return *writer_; }
   rig::SimulationControl* simulation() override { return this; }
 
   rig::SimulationState simulationState() const override;
@@ -39,7 +40,9 @@ class SimulatedRig final : public rig::Rig, public rig::SimulationControl {
   geometry::HeadAngles commandedAngles() const;
   const ErrorProfile& profile() const { return profile_; }
   const SceneRenderer& renderer() const { return *renderer_; }
+  // The simulated device behind the writer: its Maestro is the physical head.
   SimulatedServoController& simulatedServos() { return *servos_; }
+  rig::ServoWriter& writer() { return *writer_; }
   SimulatedStereoCamera& simulatedCameras() { return *cameras_; }
   bool stepped() const { return simulated_clock_ != nullptr; }
 
@@ -49,7 +52,8 @@ class SimulatedRig final : public rig::Rig, public rig::SimulationControl {
   std::unique_ptr<rig::SimulatedClock> simulated_clock_;  // stepped mode
   std::unique_ptr<rig::SteadyClock> steady_clock_;        // real time
   rig::Clock* clock_ = nullptr;
-  std::unique_ptr<SimulatedServoController> servos_;
+  SimulatedServoController* servos_ = nullptr;  // owned by writer_
+  std::unique_ptr<rig::ServoWriter> writer_;
   std::unique_ptr<TargetMotion> target_;
   std::shared_ptr<const SceneRenderer> renderer_;
   std::unique_ptr<SimulatedStereoCamera> cameras_;  // last: its thread reads all of the above

@@ -9,13 +9,13 @@
 
 #include "vergence/config/config.hpp"
 #include "vergence/rig/clock.hpp"
-#include "vergence/rig/servo_controller.hpp"
+#include "vergence/rig/servo_device.hpp"
 #include "vergence/sim/servo_physics.hpp"
 #include "vergence/sim/simulated_maestro.hpp"
 
 namespace vergence::sim {
 
-class SimulatedServoController final : public rig::ServoController {
+class SimulatedServoController final : public rig::ServoDevice {
  public:
   // Channel physics from the joints' config (qus_per_degree, servo_speed_deg_s, deadband_qus,
   // horn and pulse starting at neutral); unused channels get defaults.
@@ -33,8 +33,8 @@ class SimulatedServoController final : public rig::ServoController {
   rig::JointPositions lastTargets() const override;
   rig::ServoControllerStatus status() const override;
 
-  // Get Errors through the codec; the bits also land in status().error_bits.
-  std::optional<std::uint16_t> readErrors();
+  // Get Errors through the codec.
+  std::optional<std::uint16_t> readErrors() override;
 
   // The physical side, for the renderer: hornPosition(channel) is where a horn really is.
   SimulatedMaestro& maestro() { return *maestro_; }
