@@ -2,7 +2,9 @@
 #include "vergence/loop/pulse_readback.hpp"
 
 #include <algorithm>
-#include <iostream>
+#include <string>
+
+#include "vergence/log/log.hpp"
 
 namespace vergence::loop {
 
@@ -50,10 +52,12 @@ void PulseReadback::recordLimits(const rig::JointPositions& targets,
       continue;
     }
     limits_.push_back(found);
-    std::cerr << "vergence: the Maestro clamps " << jointName(joint) << " (channel " << j.channel
-              << ") at " << pulses[i] << " qus, its stored " << (upper ? "maximum" : "minimum")
-              << "; the configuration allows " << found.configured_qus << " and the loop asked for "
-              << targets[i] << ": the loop now uses the pulse the Maestro really sends" << std::endl;
+    log::warn("servos", std::string("the Maestro clamps ") + jointName(joint) + " (channel " +
+                            std::to_string(j.channel) + ") at " + std::to_string(pulses[i]) +
+                            " qus, its stored " + (upper ? "maximum" : "minimum") +
+                            "; the configuration allows " + std::to_string(found.configured_qus) +
+                            " and the loop asked for " + std::to_string(targets[i]) +
+                            ": the loop now uses the pulse the Maestro really sends");
   }
 }
 

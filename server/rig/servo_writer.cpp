@@ -2,10 +2,10 @@
 #include "vergence/rig/servo_writer.hpp"
 
 #include <algorithm>
-#include <iostream>
 #include <sstream>
 #include <utility>
 
+#include "vergence/log/log.hpp"
 #include "vergence/maestro/target_encoding.hpp"
 
 namespace vergence::rig {
@@ -57,8 +57,9 @@ ServoWriter::~ServoWriter() {
 void ServoWriter::aliveLocked(double now, bool arm) {
   if (tripped_) {
     tripped_ = false;
-    std::cerr << "vergence: servo watchdog: the loop is back after "
-              << now - last_alive_s_ << " s; the head follows it again" << std::endl;
+    std::ostringstream line;
+    line << "the loop is back after " << now - last_alive_s_ << " s; the head follows it again";
+    log::info("servo watchdog", line.str());
   }
   if (arm) armed_ = options_.watchdog_s > 0;
   last_alive_s_ = now;
@@ -152,11 +153,12 @@ std::optional<JointPositions> ServoWriter::readPositions() {
 void ServoWriter::hold() {
   const double silent = clock_.now() - last_alive_s_;
   const auto pulses = readPositions();
-  std::cerr << "vergence: servo watchdog: the loop has not completed a cycle for " << silent
-            << " s (limit " << options_.watchdog_s << " s): "
-            << (pulses ? "holding the head at " + positionsText(*pulses)
-                       : std::string("the pulses cannot be read; sending nothing new"))
-            << std::endl;
+  std::ostringstream line;
+  line << "the loop has not completed a cycle for " << silent << " s (limit " << options_.watchdog_s
+       << " s): "
+       << (pulses ? "holding the head at " + positionsText(*pulses)
+                  : std::string("the pulses cannot be read; sending nothing new"));
+  log::warn("servo watchdog", line.str());
   if (!pulses) return;
   device_->setTargets(*pulses);
   std::lock_guard lock(mutex_);

@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <condition_variable>
 #include <exception>
-#include <iostream>
+#include <string>
+
+#include "vergence/log/log.hpp"
 
 namespace vergence::rig {
 
@@ -18,8 +20,7 @@ void FailureLog::record(const std::string& what) noexcept {
     last_time_ = std::chrono::steady_clock::now();
     // One line per failure, with the thread and the count, so a log tells a one-off from a
     // failure that repeats at every restart.
-    std::cerr << "vergence: " << name_ << " failed (" << record_.count << "): " << what
-              << std::endl;
+    log::error(name_, "failed (" + std::to_string(record_.count) + "): " + what);
   } catch (...) {
     // Out of memory while logging: nothing more can be said, and it must not escape.
   }
