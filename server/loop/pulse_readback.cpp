@@ -42,8 +42,8 @@ void PulseReadback::recordLimits(const rig::JointPositions& targets,
     if (targets[i] == 0 || pulses[i] == 0 || pulses[i] == targets[i]) continue;
     const bool upper = pulses[i] < targets[i];
     const JointConfig& j = servos_.joint(joint);
-    const StoredLimit found{joint, j.channel, pulses[i], upper, targets[i],
-                            upper ? j.max_qus : j.min_qus};
+    const StoredLimit found{joint, j.channel,  pulses[i],
+                            upper, targets[i], upper ? j.max_qus : j.min_qus};
     auto same = std::find_if(limits_.begin(), limits_.end(), [&](const StoredLimit& l) {
       return l.joint == joint && l.upper == upper;
     });
@@ -89,9 +89,9 @@ void PulseReadback::judge(const rig::JointPositions& targets, const rig::JointPo
 }
 
 std::optional<PulseReadback::Adoption> PulseReadback::update(rig::ServoController& servos,
-                                                              const rig::JointPositions& targets,
-                                                              bool settled,
-                                                              bool settled_by_next_frame) {
+                                                             const rig::JointPositions& targets,
+                                                             bool settled,
+                                                             bool settled_by_next_frame) {
   if (targets != for_) {
     restart();
     for_ = targets;
@@ -108,7 +108,8 @@ std::optional<PulseReadback::Adoption> PulseReadback::update(rig::ServoControlle
   if (const auto readback = servos.takeReadback(); readback && readback->for_targets == targets) {
     answering_ = true;
     if (readback->held) {
-      if (!matches(targets, readback->positions)) adopt = adoption(targets, readback->positions, true);
+      if (!matches(targets, readback->positions))
+        adopt = adoption(targets, readback->positions, true);
       done_ = true;
       requested_ = false;
     } else {

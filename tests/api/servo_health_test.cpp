@@ -19,8 +19,8 @@ bool anyReasonContains(const nlohmann::json& health, const std::string& text) {
 }
 
 // Polls /api/health (bounded) until `predicate` holds; the last answer in `last`.
-bool waitForHealth(int port, const std::function<bool(const JsonReply&)>& predicate, JsonReply& last,
-                   const std::function<void()>& each = {}) {
+bool waitForHealth(int port, const std::function<bool(const JsonReply&)>& predicate,
+                   JsonReply& last, const std::function<void()>& each = {}) {
   for (int i = 0; i < 300; ++i) {
     if (each) each();
     last = request(port, "GET", "/api/health");
@@ -72,13 +72,16 @@ TEST(ServoHealth, AHungLoopIsDownHoldsTheHeadFillsTheQueueAndRecovers) {
     FaultySimRig& rig;
     ~Release() { rig.faults().release(); }  // before the app stops: its loop must not hang
   } release{rig};
-  // A cycle slower than 0.5 s trips the watchdog too (a shared machine under load): count from here.
-  const auto trips_before = request(app->port(), "GET", "/api/status").body["watchdog"]["trips"].get<int>();
+  // A cycle slower than 0.5 s trips the watchdog too (a shared machine under load): count from
+  // here.
+  const auto trips_before =
+      request(app->port(), "GET", "/api/status").body["watchdog"]["trips"].get<int>();
   rig.faults().blockAfter(0);
   ASSERT_TRUE(rig.faults().waitBlocked());
 
   JsonReply health;
-  ASSERT_TRUE(waitForHealth(app->port(), [](const JsonReply& h) { return h.status == 503; }, health))
+  ASSERT_TRUE(waitForHealth(
+      app->port(), [](const JsonReply& h) { return h.status == 503; }, health))
       << health.raw;
   EXPECT_EQ(health.body["state"], "down");
   EXPECT_TRUE(anyReasonContains(health.body, "watchdog limit 0.5 s")) << health.raw;
@@ -87,14 +90,16 @@ TEST(ServoHealth, AHungLoopIsDownHoldsTheHeadFillsTheQueueAndRecovers) {
   EXPECT_GE(status.body["watchdog"]["loop_silent_s"].get<double>(), 0.5);
 
   // Nothing drains the queue now: it takes 64 commands, then answers 503 JSON.
-  for (int i = 0; i < 64; ++i) ASSERT_EQ(request(app->port(), "POST", "/api/recenter").status, 200) << i;
+  for (int i = 0; i < 64; ++i)
+    ASSERT_EQ(request(app->port(), "POST", "/api/recenter").status, 200) << i;
   const JsonReply full = request(app->port(), "POST", "/api/recenter");
   EXPECT_EQ(full.status, 503);
   EXPECT_EQ(full.body["error"], "control loop busy") << full.raw;
 
   rig.faults().release();
   ASSERT_TRUE(waitForHealth(
-      app->port(), [](const JsonReply& h) { return h.status == 200 && !anyReasonContains(h.body, "watchdog"); },
+      app->port(),
+      [](const JsonReply& h) { return h.status == 200 && !anyReasonContains(h.body, "watchdog"); },
       health))
       << health.raw;
   const JsonReply after = request(app->port(), "GET", "/api/status");

@@ -211,7 +211,9 @@ class PtyMaestroRig final : public rig::Rig {
 
   sim::SimulatedRig& sim() { return *sim_; }
   sim::SimulatedMaestro& maestro() { return sim_->simulatedServos().maestro(); }
-  rig::SimulatedClock& simulatedClock() { return dynamic_cast<rig::SimulatedClock&>(sim_->clock()); }
+  rig::SimulatedClock& simulatedClock() {
+    return dynamic_cast<rig::SimulatedClock&>(sim_->clock());
+  }
   rig::ServoWriter& writer() { return *writer_; }
   FaultyCameras& faults() { return cameras_; }
 

@@ -50,8 +50,8 @@ const std::vector<Operation>& operations() {
       {"jog",
        [](Harness& h, std::mt19937& r) {
          const Joint joint = kAllJoints[std::uniform_int_distribution<int>(0, 3)(r)];
-         note(h, h.sim.loop.jog(joint, pick(r, {-kHuge, kHuge, -180, 180, -0.01, 0.01, 0, kTiny},
-                                            -60, 60)));
+         note(h, h.sim.loop.jog(
+                     joint, pick(r, {-kHuge, kHuge, -180, 180, -0.01, 0.01, 0, kTiny}, -60, 60)));
        }},
       {"look at a point",
        [](Harness& h, std::mt19937& r) {
@@ -67,13 +67,15 @@ const std::vector<Operation>& operations() {
          const double w = h.sim.config.cameras.width, ht = h.sim.config.cameras.height;
          const cv::Point2d pixel{pick(r, {0, w}, 0, w), pick(r, {0, ht}, 0, ht)};
          std::optional<double> depth;
-         if (std::uniform_int_distribution<int>(0, 2)(r) > 0) depth = pick(r, {kTiny, 1e-3, kHuge}, 50, 5000);
+         if (std::uniform_int_distribution<int>(0, 2)(r) > 0)
+           depth = pick(r, {kTiny, 1e-3, kHuge}, 50, 5000);
          note(h, h.sim.loop.lookAtPixel(eye, pixel, depth));
        }},
       {"mode",
        [](Harness& h, std::mt19937& r) {
          const auto modes = ControlLoop::modes();
-         note(h, h.sim.loop.setMode(modes[std::uniform_int_distribution<std::size_t>(0, modes.size() - 1)(r)]));
+         note(h, h.sim.loop.setMode(
+                     modes[std::uniform_int_distribution<std::size_t>(0, modes.size() - 1)(r)]));
        }},
       {"runtime parameters",
        [](Harness& h, std::mt19937& r) {
@@ -110,7 +112,8 @@ Config narrowConfig(unsigned seed) {
   // large frame (the head looking away) is what would take the time.
   config.cameras.width = 160;
   config.cameras.height = 120;
-  const std::array<std::array<int, 2>, 4> limits{{{4500, 7200}, {5000, 6800}, {5200, 6600}, {5400, 7600}}};
+  const std::array<std::array<int, 2>, 4> limits{
+      {{4500, 7200}, {5000, 6800}, {5200, 6600}, {5400, 7600}}};
   for (Joint joint : kAllJoints) {
     JointConfig& j = config.servos.joint(joint);
     j.min_qus = limits[static_cast<int>(joint)][0];
@@ -154,9 +157,11 @@ TEST_P(PulseLimitsProperty, NoSequenceOfCommandsEncodesAPulseOutsideTheJointLimi
   EXPECT_EQ(h.log.protocolErrors(), 0u);
   std::array<int, 4> at_min{}, at_max{}, moves{};
   for (const auto& target : targets) {
-    const auto joint = std::find_if(kAllJoints.begin(), kAllJoints.end(),
-                                    [&](Joint j) { return config.servos.joint(j).channel == target.channel; });
-    ASSERT_NE(joint, kAllJoints.end()) << "a target for channel " << target.channel << ", no joint's";
+    const auto joint = std::find_if(kAllJoints.begin(), kAllJoints.end(), [&](Joint j) {
+      return config.servos.joint(j).channel == target.channel;
+    });
+    ASSERT_NE(joint, kAllJoints.end())
+        << "a target for channel " << target.channel << ", no joint's";
     const JointConfig& j = config.servos.joint(*joint);
     if (target.value_qus == 0) continue;  // pulses off
     ASSERT_GE(target.value_qus, j.min_qus) << jointName(*joint) << ", seed " << seed;
@@ -172,7 +177,8 @@ TEST_P(PulseLimitsProperty, NoSequenceOfCommandsEncodesAPulseOutsideTheJointLimi
     EXPECT_GT(moves[k], 10) << jointName(joint);
     EXPECT_GT(at_min[k] + at_max[k], 0) << jointName(joint) << " never reached a limit";
   }
-  for (std::size_t i = 0; i < ops.size(); ++i) EXPECT_GT(used[i], 0) << ops[i].name << " never drawn";
+  for (std::size_t i = 0; i < ops.size(); ++i)
+    EXPECT_GT(used[i], 0) << ops[i].name << " never drawn";
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, PulseLimitsProperty, ::testing::Values(1u, 2u, 3u));

@@ -6,7 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "component/faulty_rigs.hpp"
@@ -66,7 +65,8 @@ TEST(LoopServoFaults, AStoredLimitNarrowerThanTheConfigIsFoundAndDepthUsesThePul
   // The loop took the pulse the Maestro really sends as the left eye's position and angle.
   const JointStatus& left = s.servos[static_cast<int>(Joint::Left)];
   EXPECT_EQ(left.position_qus, 5700);
-  EXPECT_NEAR(left.angle_deg, geometry::positionToAngle(config.servos.joint(Joint::Left), 5700), 1e-9);
+  EXPECT_NEAR(left.angle_deg, geometry::positionToAngle(config.servos.joint(Joint::Left), 5700),
+              1e-9);
   EXPECT_TRUE(left.at_limit);
   // Depth from the real angles and the residual disparity, not from the commanded ones.
   ASSERT_TRUE(s.depth_mm.has_value());
@@ -91,12 +91,14 @@ TEST(LoopServoFaults, TheMaestrosErrorBitsReachTheStatusNamed) {
   ControlLoop loop(config, rig, nullptr);
   const auto bits = maestro::errorMask(maestro::ErrorBit::SerialOverrun);
   rig.maestro().raiseErrors(bits);
-  ASSERT_TRUE(stepUntil(loop, rig, [&] { return loop.status().servo_controller.error_bits == bits; }, 120));
+  ASSERT_TRUE(stepUntil(
+      loop, rig, [&] { return loop.status().servo_controller.error_bits == bits; }, 120));
   const nlohmann::json j = toJson(loop.status());
   EXPECT_EQ(j["servo_controller"]["errors"], nlohmann::json::array({"serial_overrun"}));
   EXPECT_EQ(j["servo_controller"]["errors_description"], "the Maestro reports: serial_overrun");
   // Read once, the bits are cleared on the device: the next poll (a second on) reports none.
-  ASSERT_TRUE(stepUntil(loop, rig, [&] { return loop.status().servo_controller.error_bits == 0; }, 120));
+  ASSERT_TRUE(stepUntil(
+      loop, rig, [&] { return loop.status().servo_controller.error_bits == 0; }, 120));
   EXPECT_EQ(loop.status().servo_controller.errors_seen_bits, bits);
 }
 
@@ -120,7 +122,8 @@ TEST(LoopServoFaults, TheWatchdogHoldsARampingHeadWhileTheLoopHangsAndTheLoopTak
   EXPECT_FALSE(loop.status().servo_controller.watchdog_tripped);
 
   rig.simulatedClock().advance(0.6);  // the loop has been silent for more than 0.5 s
-  ASSERT_TRUE(eventually([&] { return rig.maestro().target(0) != goal; })) << "nothing held the head";
+  ASSERT_TRUE(eventually([&] { return rig.maestro().target(0) != goal; }))
+      << "nothing held the head";
   const int held = rig.maestro().target(0);
   EXPECT_GT(held, from);
   EXPECT_LT(held, goal);
@@ -156,11 +159,13 @@ TEST(LoopServoFaults, AThrowingComponentStopsTheHeadTheConfiguredWayAndTheLoopSt
   ASSERT_TRUE(eventually([&] { return loop.status().loop_failures == 1; }));
   const std::uint64_t calls = rig.faults().calls();
   // Started again: frames flow once more.
-  ASSERT_TRUE(eventually([&] { return !loop.status().restarting && rig.faults().calls() > calls + 5; }));
+  ASSERT_TRUE(
+      eventually([&] { return !loop.status().restarting && rig.faults().calls() > calls + 5; }));
   loop.stop();
   const LoopStatus s = loop.status();
   EXPECT_EQ(s.loop_failures, 1u);
-  EXPECT_NE(s.last_loop_failure.find("the camera exploded"), std::string::npos) << s.last_loop_failure;
+  EXPECT_NE(s.last_loop_failure.find("the camera exploded"), std::string::npos)
+      << s.last_loop_failure;
   EXPECT_NE(s.last_loop_failure.find("control loop"), std::string::npos) << s.last_loop_failure;
 
   // On the Maestro's side: pulses off on every joint (on_exit off), then neutral again.

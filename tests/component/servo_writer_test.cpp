@@ -2,6 +2,8 @@
 // time never holds up the caller, only the newest targets are written, a vanished device is
 // reopened by the writer itself, Get Errors reaches the status about once a second, and the
 // watchdog holds the head when the loop goes silent.
+#include "vergence/rig/servo_writer.hpp"
+
 #include <gtest/gtest.h>
 
 #include <future>
@@ -9,7 +11,6 @@
 #include "component/serial_pty_peer.hpp"
 #include "vergence/maestro/error_bits.hpp"
 #include "vergence/maestro/maestro_servo_controller.hpp"
-#include "vergence/rig/servo_writer.hpp"
 
 namespace vergence::rig {
 namespace {
@@ -106,11 +107,10 @@ TEST_F(ServoWriterTest, AVanishedDeviceIsReopenedByTheWriterWithoutTheCallersHel
   EXPECT_FALSE(writer->setTargets({7100, 6000, 6000, 6000}));  // returns at once: not there
 
   peer = std::make_unique<PtyPeer>(link);  // plugged in again
-  clock.advance(5.0);                        // past the backoff and the next Get Errors poll
+  clock.advance(5.0);                      // past the backoff and the next Get Errors poll
   // Nobody calls the writer now: it reopens on its own, sends the limits and the newest targets.
-  ASSERT_TRUE(peer->waitForCommands([](const auto& commands) {
-    return !targetsSent(commands).empty();
-  }));
+  ASSERT_TRUE(
+      peer->waitForCommands([](const auto& commands) { return !targetsSent(commands).empty(); }));
   EXPECT_EQ(targetsSent(peer->commands()).front(), (JointPositions{7100, 6000, 6000, 6000}));
   ASSERT_TRUE(eventually([&] { return writer->status().connected; }));
   EXPECT_EQ(writer->status().reconnects, 1u);
@@ -132,7 +132,8 @@ TEST_F(ServoWriterTest, GetErrorsIsPolledAboutOnceASecondAndNamedInTheStatus) {
   ServoControllerStatus status = writer->status();
   EXPECT_EQ(status.error_bits, bits);
   EXPECT_EQ(status.errors, (std::vector<std::string>{"serial_rx_buffer_full", "serial_protocol"}));
-  EXPECT_EQ(status.errors_description, "the Maestro reports: serial_rx_buffer_full, serial_protocol");
+  EXPECT_EQ(status.errors_description,
+            "the Maestro reports: serial_rx_buffer_full, serial_protocol");
   peer->setErrors(0);  // the fault is over (a real Maestro clears them as they are read)
   clock.advance(1.5);
   ASSERT_TRUE(eventually([&] { return writer->status().error_polls == 3; }));

@@ -58,10 +58,10 @@ class PulseReadback {
   ServosConfig servos_;  // as configured, for the report
   rig::JointPositions for_{};
   bool requested_ = false;
-  bool retry_ = false;      // ask again on the next frame (a second read must be a frame later)
+  bool retry_ = false;  // ask again on the next frame (a second read must be a frame later)
   bool done_ = false;
   bool confirming_ = false;
-  bool answering_ = true;   // false after a wait ran out: no more waiting until an answer comes
+  bool answering_ = true;  // false after a wait ran out: no more waiting until an answer comes
   int waited_ = 0;
   int reads_ = 0;
   std::optional<rig::JointPositions> previous_;  // the last read that did not match

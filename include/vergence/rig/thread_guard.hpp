@@ -16,8 +16,8 @@ namespace vergence::rig {
 
 struct FailureRecord {
   std::uint64_t count = 0;
-  std::string last;          // "<thread>: <what>" of the newest failure
-  double last_age_s = -1;    // seconds since it (steady clock); -1 before the first
+  std::string last;        // "<thread>: <what>" of the newest failure
+  double last_age_s = -1;  // seconds since it (steady clock); -1 before the first
 };
 
 // The failures of one thread: counted, the newest kept, each logged to stderr once.
@@ -46,9 +46,9 @@ std::optional<std::string> runGuarded(FailureLog& failures, const std::function<
 
 struct RestartPolicy {
   double initial_backoff_s = 0.5;
-  double max_backoff_s = 10.0;     // doubling up to this
-  double healthy_after_s = 30.0;   // a body that ran this long before failing starts over at
-                                   // the initial backoff
+  double max_backoff_s = 10.0;    // doubling up to this
+  double healthy_after_s = 30.0;  // a body that ran this long before failing starts over at
+                                  // the initial backoff
 };
 
 // A thread's whole life: runs body(stop) until it returns or `stop` is requested. When the
