@@ -3,6 +3,7 @@
 #include "vergence/build_paths.hpp"
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <set>
 #include <thread>
@@ -71,6 +72,19 @@ TEST_F(ServiceApi, ConfigPatchIsValidatedLikeTheFile) {
   }
 }
 
+// Health once the loop cycles and the servo watchdog does not hold it: on a machine under
+// heavy load a full-frame search can take longer than the watchdog's 0.5 s, and health is then
+// rightly down for a moment.
+JsonReply healthOfACyclingLoop(int port) {
+  JsonReply reply;
+  for (int i = 0; i < 100; ++i) {  // bounded: the watchdog may trip again between the two requests
+    reply = request(port, "GET", "/api/health");
+    if (reply.status != 503 || reply.body["checks"]["loop"]["state"] != "down") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return reply;
+}
+
 // A healthy simulated head is "ok" with no reasons. At 5 fps the loop check (under half the
 // camera rate is degraded) has ten times the margin a loaded machine needs.
 TEST(Health, AHealthyHeadIsOkWithNoReasons) {
@@ -78,7 +92,7 @@ TEST(Health, AHealthyHeadIsOkWithNoReasons) {
   config.cameras.fps = 5;
   auto app = startApp(config);
   ASSERT_TRUE(waitForStatus(app->port(), [](const json& s) { return s["frame"].get<std::uint64_t>() >= 10; }, 400));
-  const JsonReply reply = request(app->port(), "GET", "/api/health");
+  const JsonReply reply = healthOfACyclingLoop(app->port());
   ASSERT_EQ(reply.status, 200) << reply.raw;
   EXPECT_EQ(reply.body["state"], "ok") << reply.raw;
   EXPECT_EQ(reply.body["reasons"], json::array()) << reply.raw;
@@ -96,7 +110,7 @@ TEST(Health, AMaestroThatIsNotThereIsDegradedNamingIt) {
   config.servos.device = "/dev/vergence-no-such-maestro";
   auto app = startApp(config);
   ASSERT_TRUE(waitForStatus(app->port(), [](const json& s) { return s["frame"].get<std::uint64_t>() >= 10; }, 400));
-  const JsonReply reply = request(app->port(), "GET", "/api/health");
+  const JsonReply reply = healthOfACyclingLoop(app->port());
   ASSERT_EQ(reply.status, 200) << reply.raw;
   EXPECT_EQ(reply.body["state"], "degraded") << reply.raw;
   ASSERT_EQ(reply.body["reasons"].size(), 1u) << reply.raw;
