@@ -2,6 +2,7 @@
 #include "vergence/app/replay_rig.hpp"
 
 #include "vergence/config/config_loader.hpp"
+#include "vergence/rig/servo_writer.hpp"
 #include "vergence/sim/simulated_servo_controller.hpp"
 
 namespace vergence::app {
@@ -29,8 +30,15 @@ ReplayRig::ReplayRig(const Config& config) : recording_(openReplayedRecording(co
     simulated_clock_ = std::make_unique<rig::SimulatedClock>();
     clock_ = simulated_clock_.get();
   }
-  servos_ = std::make_unique<sim::SimulatedServoController>(
-      config.servos, *clock_, std::vector<sim::ServoPhysicsParams>{}, /*dry_run=*/true);
+  // The simulated rig's way: stepped, the writer works on the loop's thread (the clock stands
+  // still while a command is written); in real time it has its thread and the watchdog.
+  rig::ServoWriterOptions writer;
+  writer.threaded = options.realtime;
+  writer.watchdog_s = options.realtime ? rig::ServoWriter::watchdogLimitS(config.cameras.fps) : 0.0;
+  servos_ = std::make_unique<rig::ServoWriter>(
+      std::make_unique<sim::SimulatedServoController>(
+          config.servos, *clock_, std::vector<sim::ServoPhysicsParams>{}, /*dry_run=*/true),
+      config.servos, *clock_, writer);
   cameras_ = std::make_unique<rig::ReplayStereoCamera>(recording_, config.cameras.left, *clock_,
                                                        simulated_clock_.get(), options);
 }

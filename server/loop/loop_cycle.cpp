@@ -92,6 +92,18 @@ void LoopCycle::send(const rig::JointPositions& targets) {
 void LoopCycle::adopt(const PulseReadback::Adoption& actual) {
   targets_ = actual.positions;
   readback_.narrow(config_.servos);
+  // The planner works from the control context's copy of the limits: it must see the
+  // narrowed ones to stop asking for what the Maestro will not do (and flag the joint).
+  rebuildContext();
+  // The second half of an approach from below still to come stays inside them too; one that
+  // would only send the head where it already is has nothing left to do.
+  if (pending_return_) {
+    for (Joint joint : kAllJoints) {
+      int& qus = (*pending_return_)[static_cast<int>(joint)];
+      if (qus != 0) qus = geometry::clampPosition(config_.servos.joint(joint), qus);
+    }
+    if (*pending_return_ == targets_) pending_return_.reset();
+  }
   settle_.reset(targets_, rig_.clock().now());
   readings_.clear();
   converged_ = false;

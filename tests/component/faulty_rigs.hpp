@@ -95,6 +95,7 @@ class FaultyCameras final : public rig::StereoCamera {
   rig::StereoCameraStatus status() const override { return inner_.status(); }
   int width() const override { return inner_.width(); }
   int height() const override { return inner_.height(); }
+  void setLatencyS(int eye, std::optional<double> latency_s) override { inner_.setLatencyS(eye, latency_s); }
 
   void blockAfter(int frames) {
     std::lock_guard lock(mutex_);

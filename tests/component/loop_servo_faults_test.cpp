@@ -111,6 +111,12 @@ TEST(LoopServoFaults, TheWatchdogHoldsARampingHeadWhileTheLoopHangsAndTheLoopTak
   ASSERT_DOUBLE_EQ(writer.watchdog_s, 0.5);
   PtyMaestroRig rig(config, writer);
   ControlLoop loop(config, rig, nullptr);
+  // A failed assertion below must not leave the loop blocked in the camera while it is
+  // joined: the camera is released before the loop goes.
+  struct ReleaseCamera {
+    vergence::testing::FaultyCameras& cameras;
+    ~ReleaseCamera() { cameras.release(); }
+  } release_camera{rig.faults()};
   loop.start();
   ASSERT_TRUE(eventually([&] { return loop.status().frame >= 5; }));
   const int from = loop.status().servos[0].position_qus;
@@ -118,7 +124,9 @@ TEST(LoopServoFaults, TheWatchdogHoldsARampingHeadWhileTheLoopHangsAndTheLoopTak
   const int goal = from + static_cast<int>(std::lround(30 * pan.qus_per_degree));
   rig.faults().blockAfter(3);  // a few frames into the ramp the camera hangs
   ASSERT_TRUE(rig.faults().waitBlocked());
-  ASSERT_EQ(rig.maestro().target(0), goal);
+  // The writer thread and the pty carry the target; on a loaded machine it may still be on its way.
+  ASSERT_TRUE(eventually([&] { return rig.maestro().target(0) == goal; }))
+      << rig.maestro().target(0);
   EXPECT_FALSE(loop.status().servo_controller.watchdog_tripped);
 
   rig.simulatedClock().advance(0.6);  // the loop has been silent for more than 0.5 s
