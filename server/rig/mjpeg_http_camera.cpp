@@ -74,7 +74,11 @@ std::optional<double> parsePartTimestamp(const std::string& value) {
 }
 
 MjpegHttpCamera::MjpegHttpCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff)
-    : request_(std::move(request)), clock_(clock), backoff_(backoff), latency_(request_.latency_s) {
+    : request_(std::move(request)),
+      clock_(clock),
+      backoff_(backoff),
+      latency_(request_.latency_s),
+      failures_("camera reader (" + request_.source + ")") {
   const auto url = parseHttpUrl(request_.source);
   if (!url) throw std::invalid_argument(request_.source + ": not an http:// URL");
   url_ = *url;
@@ -114,6 +118,14 @@ bool MjpegHttpCamera::readStream(const std::stop_token& stop) {
     if (stop.stop_requested()) return false;
     client_ = &client;
   }
+  // However this connection ends (an exception too), the destructor must not reach it after.
+  struct Unregister {
+    MjpegHttpCamera& camera;
+    ~Unregister() {
+      std::lock_guard lock(camera.client_mutex_);
+      camera.client_ = nullptr;
+    }
+  } unregister{*this};
   std::optional<MultipartParser> parser;
   std::string why;
   bool delivered = false;
@@ -144,10 +156,6 @@ bool MjpegHttpCamera::readStream(const std::stop_token& stop) {
     return !stop.stop_requested();
   };
   const httplib::Result result = client.Get(url_.path, httplib::Headers{}, on_response, on_bytes);
-  {
-    std::lock_guard lock(client_mutex_);
-    client_ = nullptr;
-  }
   if (stop.stop_requested()) return delivered;
   if (why.empty()) {
     why = result ? "the stream ended"
@@ -212,7 +220,17 @@ void MjpegHttpCamera::onPart(const MultipartPart& part) {
   arrived_.notify_all();
 }
 
+// An exception that escapes a connection (a decoder or OpenCV failure, bad_alloc) must not end
+// the reader: it is logged and counted, the camera is reported down, and the reader connects
+// again after a backoff.
 void MjpegHttpCamera::run(std::stop_token stop) {
+  runRestarting(
+      stop, failures_, RestartPolicy{backoff_.initial_s, backoff_.max_s},
+      [this](std::stop_token s) { reconnect(s); },
+      [this](const std::string& what) { failed("reader failed: " + what); });
+}
+
+void MjpegHttpCamera::reconnect(std::stop_token stop) {
   double backoff = backoff_.initial_s;
   while (!stop.stop_requested()) {
     if (readStream(stop)) backoff = backoff_.initial_s;
@@ -234,10 +252,13 @@ std::optional<Frame> MjpegHttpCamera::newerThan(std::uint64_t after, double time
 }
 
 CameraState MjpegHttpCamera::state() const {
+  const FailureRecord failures = failures_.snapshot();
   std::lock_guard lock(mutex_);
   CameraState state = state_;
   state.latency_s = latency_.latencyS();
   state.latency_origin = latency_.origin();
+  state.thread_failures = failures.count;
+  state.last_failure = failures.last;
   return state;
 }
 

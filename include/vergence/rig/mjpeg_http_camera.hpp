@@ -18,6 +18,7 @@
 #include "vergence/rig/jpeg_decoder.hpp"
 #include "vergence/rig/multipart_parser.hpp"
 #include "vergence/rig/stamp_mapper.hpp"
+#include "vergence/rig/thread_guard.hpp"
 
 namespace httplib {
 class Client;
@@ -55,6 +56,7 @@ class MjpegHttpCamera final : public CameraSource {
 
  private:
   void run(std::stop_token stop);
+  void reconnect(std::stop_token stop);
   // One connection, read until it fails, ends or a stop is asked; true if it gave a frame.
   bool readStream(const std::stop_token& stop);
   void onPart(const MultipartPart& part);
@@ -78,6 +80,7 @@ class MjpegHttpCamera final : public CameraSource {
   CameraState state_;
   double rate_window_start_ = 0;
   std::uint64_t rate_window_frames_ = 0;
+  FailureLog failures_;
   std::jthread thread_;  // last: it uses everything above
 };
 
