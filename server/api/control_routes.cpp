@@ -1,45 +1,22 @@
 // Status and the commands a person or a script gives the head: mode, recenter, jog, look, fixate.
 #include <algorithm>
-#include <cmath>
 
 #include <nlohmann/json.hpp>
 
 #include "vergence/api/http_json.hpp"
+#include "vergence/api/look_request.hpp"
 #include "vergence/api/openapi_doc.hpp"
 #include "vergence/api/routes.hpp"
+#include "vergence/api/status_documents.hpp"
 
 namespace vergence::api {
 namespace {
 
 using nlohmann::json;
 
-json statusJson(const Services& services) {
-  json status = loop::toJson(services.loop.status());
-  if (!status.contains("modes")) status["modes"] = loop::ControlLoop::modes();
-  return status;
-}
-
 // Answers with the status after a command, or with the command's error.
 void answerWithStatus(const loop::CommandResult& result, const Services& services, httplib::Response& res) {
   if (answerCommand(result, res)) sendJson(res, statusJson(services));
-}
-
-std::optional<cv::Vec3d> readPoint(const json& value, const std::string& key, httplib::Response& res) {
-  if (!value.is_object()) {
-    sendError(res, 400, "bad value", key + " must be an object {x, y, z}");
-    return std::nullopt;
-  }
-  cv::Vec3d point;
-  for (int i = 0; i < 3; ++i) {
-    const std::string axis(1, "xyz"[i]);
-    const auto it = value.find(axis);
-    if (it == value.end() || !it->is_number() || !std::isfinite(it->get<double>())) {
-      sendError(res, 400, "bad value", key + "." + axis + " must be a finite number");
-      return std::nullopt;
-    }
-    point[i] = it->get<double>();
-  }
-  return point;
 }
 
 void handleMode(const httplib::Request& req, httplib::Response& res, Services& services) {
@@ -77,36 +54,12 @@ void handleJog(const httplib::Request& req, httplib::Response& res, Services& se
 void handleLook(const httplib::Request& req, httplib::Response& res, Services& services) {
   const auto body = parseObjectBody(req, res);
   if (!body) return;
-  if (body->contains("point_mm")) {
-    const auto point = readPoint(body->at("point_mm"), "point_mm", res);
-    if (point) answerWithStatus(services.loop.lookAt(*point), services, res);
+  const auto request = parseLookRequest(*body);
+  if (const auto* error = std::get_if<std::string>(&request)) {
+    sendError(res, 400, "bad value", *error);
     return;
   }
-  const auto eye_it = body->find("eye");
-  if (eye_it == body->end() || !eye_it->is_string() ||
-      (*eye_it != "left" && *eye_it != "right")) {
-    sendError(res, 400, "bad value", "give point_mm {x, y, z}, or eye (left | right) with pixel {x, y}");
-    return;
-  }
-  const auto pixel_it = body->find("pixel");
-  if (pixel_it == body->end() || !pixel_it->is_object()) {
-    sendError(res, 400, "bad value", "pixel must be an object {x, y}");
-    return;
-  }
-  const auto x = requireNumber(*pixel_it, "x", res);
-  const auto y = x ? requireNumber(*pixel_it, "y", res) : std::nullopt;
-  if (!x || !y) return;
-  std::optional<double> depth;
-  if (body->contains("depth_mm") && !body->at("depth_mm").is_null()) {
-    depth = requireNumber(*body, "depth_mm", res);
-    if (!depth) return;
-    if (*depth <= 0) {
-      sendError(res, 400, "bad value", "depth_mm must be positive");
-      return;
-    }
-  }
-  const auto eye = *eye_it == "left" ? geometry::Eye::Left : geometry::Eye::Right;
-  answerWithStatus(services.loop.lookAtPixel(eye, {*x, *y}, depth), services, res);
+  answerWithStatus(applyLook(services.loop, std::get<LookRequest>(request)), services, res);
 }
 
 json pointSchema() {

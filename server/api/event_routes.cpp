@@ -9,6 +9,7 @@
 #include "vergence/api/http_json.hpp"
 #include "vergence/api/openapi_doc.hpp"
 #include "vergence/api/routes.hpp"
+#include "vergence/api/status_documents.hpp"
 
 namespace vergence::api {
 namespace {
@@ -25,9 +26,7 @@ struct EventSession {
 };
 
 std::string statusEvent(const Services& services) {
-  nlohmann::json status = loop::toJson(services.loop.status());
-  if (!status.contains("modes")) status["modes"] = loop::ControlLoop::modes();
-  return "event: status\ndata: " + jsonText(status) + "\n\n";
+  return "event: status\ndata: " + jsonText(statusJson(services)) + "\n\n";
 }
 
 bool writeNextEvent(EventSession& session, const Services& services, httplib::DataSink& sink) {
