@@ -1,48 +1,58 @@
 # Thin wrapper over CMake: `make run` starts the server on the simulated rig,
 # `make test` installs what is missing, builds and runs every test, `make experiment` runs the
-# seed's depth experiment and the moving targets in full (build/experiments/).
+# seed's depth experiment and the moving targets in full (build/experiments/). `make help` lists
+# the targets: each one documented by the `##` comment on its line.
 BUILD ?= build
 ASAN_BUILD ?= build-asan
 JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
 CMAKE_FLAGS ?=
 
-.PHONY: deps build run test test-sanitize bench experiment clean
+.PHONY: help deps build run test test-sanitize bench experiment clean
 
-deps:
+help: ## list the targets
+	@echo "usage: make TARGET [BUILD=build] [CONFIG=config/default.json] [JOBS=N]"
+	@grep -E '^[a-z][a-z-]*:.*## ' $(MAKEFILE_LIST) | sed 's/:.*## /\t/' | awk -F'\t' '{printf "  %-14s %s\n", $$1, $$2}'
+
+deps: ## install the Debian packages the build and the tests need
 	bash scripts/install-deps.sh
 
-build: deps
+# The server alone (and the dashboard, served from web/ as it is): a fresh machine shows the
+# dashboard as soon as the server is compiled, without building tests and benchmarks first.
+run: ## build the server only and start it on the simulated rig (CONFIG=...)
+	bash scripts/install-deps.sh --build-only
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target vergence-server
+	$(BUILD)/vergence-server --config $(CONFIG)
+
+build: deps ## build everything: server, tools, tests, benchmarks
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
-run: build
-	$(BUILD)/vergence-server --config $(CONFIG)
-
-test: deps
+test: deps ## build with warnings as errors, run every test, then the sanitizer run
 	cmake -S . -B $(BUILD) -DVERGENCE_WERROR=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 	$(MAKE) test-sanitize
 
 # The pure unit tests once more under AddressSanitizer and UndefinedBehaviorSanitizer.
-test-sanitize:
+test-sanitize: ## the unit tests under AddressSanitizer and UBSan
 	cmake -S . -B $(ASAN_BUILD) -DVERGENCE_WERROR=ON -DVERGENCE_SANITIZE=ON -DVERGENCE_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=Debug
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests
 	cd $(ASAN_BUILD) && ctest --output-on-failure -L unit -j $(JOBS)
 
-bench: build
+bench: build ## every benchmark once, results in BUILD/bench-results/
 	bash scripts/run-benchmarks.sh $(BUILD)
 
 # The seed's depth protocol in full (18 distances x 5 samples; geometric and gradual; 100 and
 # 250 mm; the ideal and the seed-like simulated head) and issue 11's moving targets for every
 # automatic mode; tables on stdout, CSV, JSON and SVG under $(BUILD)/experiments/.
 EXPERIMENT_CONFIG ?= config/seed-100mm.json
-experiment: build
+experiment: build ## the depth experiment and the moving targets in full, in BUILD/experiments/
 	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --mode geometric,gradual \
 	  --baseline 100,250 --profile ideal,seed-like --samples 5 --out $(BUILD)/experiments/depth
 	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --protocol moving \
 	  --profile ideal,seed-like --out $(BUILD)/experiments/moving
 
-clean:
+clean: ## remove the build folders
 	rm -rf $(BUILD) $(ASAN_BUILD)

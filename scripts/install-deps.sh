@@ -12,10 +12,12 @@ build_packages=(
   libturbojpeg0-dev libjpeg62-turbo-dev
   libgtest-dev libgmock-dev
 )
-# What the tests drive the server with: stream readers, a pty peer, the browser.
+# What the tests drive the server with: stream readers, a pty peer, the browser, Prometheus's
+# own metrics parser (promtool).
 test_packages=(
   ffmpeg socat curl python3 python3-yaml
   chromium fonts-dejavu-core systemd
+  prometheus
 )
 
 want=("${build_packages[@]}")

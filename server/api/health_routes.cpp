@@ -26,8 +26,9 @@ std::string metricsText(Services& services) {
   out.precision(10);
   metric(out, "vergence_loop_hz", "gauge", "Control cycles per second.", s.loop_hz);
   metric(out, "vergence_frames_total", "counter", "Stereo frames processed.", double(s.frame));
-  metric(out, "vergence_detect_ms", "gauge", "Face detection time of the last cycle, both eyes (ms).", s.detect_ms);
-  metric(out, "vergence_latency_ms", "gauge", "Capture to servo command, last cycle (ms).", s.latency_ms);
+  // Prometheus names carry base units (seconds, metres): promtool refuses "_ms".
+  metric(out, "vergence_detect_seconds", "gauge", "Face detection time of the last cycle, both eyes.", s.detect_ms / 1000.0);
+  metric(out, "vergence_latency_seconds", "gauge", "Capture to servo command, last cycle.", s.latency_ms / 1000.0);
   metric(out, "vergence_frames_dropped_total", "counter", "Frames the loop did not take in time.", double(s.frames_dropped));
   metric(out, "vergence_frames_skipped_settling_total", "counter", "Frames skipped while servos settled.", double(s.frames_skipped_settling));
   metric(out, "vergence_camera_frames_dropped_total", "counter", "Frames overwritten in the camera readers.",
@@ -39,7 +40,7 @@ std::string metricsText(Services& services) {
   metric(out, "vergence_loop_failures_total", "counter", "Failures caught at the top of the loop thread (each stopped the head and restarted the loop).", double(s.loop_failures));
   metric(out, "vergence_fixations_total", "counter", "Geometric fixations commanded.", double(s.fixations));
   metric(out, "vergence_converged", "gauge", "1 when the fixation has settled on the target.", s.converged ? 1 : 0);
-  if (s.depth_mm) metric(out, "vergence_depth_mm", "gauge", "Measured depth of the fixation point (mm).", *s.depth_mm);
+  if (s.depth_mm) metric(out, "vergence_depth_meters", "gauge", "Measured depth of the fixation point.", *s.depth_mm / 1000.0);
   metric(out, "vergence_stream_clients", "gauge", "MJPEG clients connected.", services.streams.active());
   metric(out, "vergence_stream_clients_refused_total", "counter", "MJPEG clients refused at the cap.", double(services.streams.refused()));
   metric(out, "vergence_event_clients", "gauge", "Server-Sent Events clients connected.", services.events.active());

@@ -137,7 +137,7 @@ TEST_F(ServiceApi, MetricsArePrometheusText) {
   EXPECT_EQ(okCount(reply.raw), before + 2) << reply.raw;
   ASSERT_EQ(reply.status, 200);
   EXPECT_EQ(reply.headers.find("Content-Type")->second.rfind("text/plain", 0), 0u);
-  for (const char* name : {"vergence_loop_hz", "vergence_detect_ms", "vergence_frames_dropped_total",
+  for (const char* name : {"vergence_loop_hz", "vergence_detect_seconds", "vergence_frames_dropped_total",
                            "vergence_stream_clients", "vergence_servo_commands_total", "vergence_jpeg_encodes_total"}) {
     EXPECT_NE(reply.raw.find(std::string("# TYPE ") + name + " "), std::string::npos) << name;
     EXPECT_NE(reply.raw.find(std::string("\n") + name + " "), std::string::npos) << name;
