@@ -29,12 +29,16 @@ if(VERGENCE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio objdetect calib3d)
+# Only the OpenCV modules the server runs: each one's runtime package is a dependency of the
+# container image (imgcodecs alone pulls GDAL, FFmpeg and ~170 packages; stills are read with
+# libpng and TurboJPEG instead, rig/image_file.hpp).
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio objdetect calib3d)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 
 # Where the cascades live on Debian (opencv-data); compiled in as the default.
 set(VERGENCE_CASCADE_DIR "/usr/share/opencv4/haarcascades" CACHE PATH "Haar cascade folder")
@@ -51,7 +55,7 @@ add_library(vergence_core STATIC ${VERGENCE_CORE_SOURCES})
 configure_file(cmake/build_paths.hpp.in ${CMAKE_BINARY_DIR}/generated/vergence/build_paths.hpp @ONLY)
 target_include_directories(vergence_core PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vergence_core PUBLIC
-  ${OpenCV_LIBS} nlohmann_json::nlohmann_json PkgConfig::HTTPLIB PkgConfig::TURBOJPEG
+  ${OpenCV_LIBS} nlohmann_json::nlohmann_json PkgConfig::HTTPLIB PkgConfig::TURBOJPEG PkgConfig::PNG
   Threads::Threads util)
 
 add_executable(vergence-server server/main.cpp)

@@ -17,18 +17,22 @@ RUN cmake -S . -B /build -DVERGENCE_WERROR=ON -DVERGENCE_BUILD_TESTS=OFF -DVERGE
 # ---- runtime: Debian 12 again (slim: the same packages without docs and manuals) ----
 FROM debian:bookworm-slim AS runtime
 # The shared libraries vergence-server links (ldd + dpkg -S, checked by
-# tests/deploy/test_staged_root.py), and opencv-data for the Haar cascades.
+# tests/deploy/test_staged_root.py), and opencv-data for the Haar cascades. No imgcodecs: the
+# simulator reads its face with libpng/TurboJPEG (imgcodecs alone would add GDAL, proj-data and
+# ~130 packages). libopencv-core406 itself brings Mesa and LLVM (through libglx0): the biggest
+# part of what remains.
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libopencv-core406 \
       libopencv-imgproc406 \
-      libopencv-imgcodecs406 \
       libopencv-videoio406 \
       libopencv-objdetect406 \
       libopencv-calib3d406 \
       libcpp-httplib0.11 \
       libturbojpeg0 \
+      libpng16-16 \
       opencv-data \
+ && apt-get clean \
  && rm -rf /var/lib/apt/lists/*
 
 # video opens /dev/video*, dialout the Maestro's /dev/ttyACM*. compose.yaml adds the host's

@@ -9,7 +9,7 @@ build_packages=(
   build-essential cmake pkg-config git
   libopencv-dev opencv-data
   libcpp-httplib-dev nlohmann-json3-dev
-  libturbojpeg0-dev libjpeg62-turbo-dev
+  libturbojpeg0-dev libjpeg62-turbo-dev libpng-dev
   libgtest-dev libgmock-dev
 )
 # What the tests drive the server with: stream readers, a pty peer, the browser, Prometheus's

@@ -1,13 +1,16 @@
 # Three tiers of GoogleTest executables (unit: pure; component: simulated hardware and ptys;
 # api: a server on an ephemeral loopback port), plus the browser test driven by node.
 find_package(GTest REQUIRED)
+# The tests decode what the server sends with OpenCV's own codecs (an independent decoder) and
+# read streams with its FFmpeg backend; the server itself links neither.
+find_package(OpenCV 4 REQUIRED COMPONENTS imgcodecs videoio)
 include(GoogleTest)
 
 foreach(tier unit component api)
   file(GLOB tier_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${tier}/*.cpp)
   if(tier_sources)
     add_executable(${tier}_tests ${tier_sources})
-    target_link_libraries(${tier}_tests PRIVATE vergence_core GTest::gtest_main GTest::gmock)
+    target_link_libraries(${tier}_tests PRIVATE vergence_core ${OpenCV_LIBS} GTest::gtest_main GTest::gmock)
     target_include_directories(${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     gtest_discover_tests(${tier}_tests
       PROPERTIES LABELS ${tier}

@@ -2,11 +2,12 @@
 #include "vergence/sim/face_billboard.hpp"
 
 #include <algorithm>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 #include <stdexcept>
 #include <vector>
+
+#include "vergence/rig/image_file.hpp"
 
 namespace vergence::sim {
 
@@ -30,9 +31,15 @@ FaceBillboard::Anchor FaceBillboard::astronautHeadAnchor() {
 }
 
 FaceBillboard FaceBillboard::astronautHead(const std::string& path, double face_width_mm) {
-  const cv::Mat photo = cv::imread(path, cv::IMREAD_COLOR);
-  if (photo.empty()) throw std::runtime_error("sim.face_image: cannot read " + path);
-  return FaceBillboard(photo, astronautHeadAnchor(), face_width_mm);
+  return FaceBillboard(readFaceImage(path), astronautHeadAnchor(), face_width_mm);
+}
+
+cv::Mat FaceBillboard::readFaceImage(const std::string& path) {
+  try {
+    return rig::readImageFile(path);
+  } catch (const rig::ImageFileError& e) {
+    throw std::runtime_error(std::string("sim.face_image: ") + e.what());
+  }
 }
 
 FaceBillboard::Anchor FaceBillboard::measureAnchor(const cv::Mat& photo,

@@ -4,7 +4,6 @@
 #include "vergence/sim/simulated_rig.hpp"
 
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "vergence/geometry/joint_mapping.hpp"
@@ -23,8 +22,7 @@ FaceBillboard makeFace(const Config& config) {
   if (std::filesystem::path(path).filename() == "astronaut-head.png") {
     return FaceBillboard::astronautHead(path, config.sim.face_width_mm);
   }
-  const cv::Mat photo = cv::imread(path, cv::IMREAD_COLOR);
-  if (photo.empty()) throw std::runtime_error("sim.face_image: cannot read " + path);
+  const cv::Mat photo = FaceBillboard::readFaceImage(path);
   return FaceBillboard(photo, FaceBillboard::measureAnchor(photo, cascadePath(config.detector)),
                        config.sim.face_width_mm);
 }

@@ -25,6 +25,8 @@ class FaceBillboard {
   // tests/data/astronaut-head.png with its anchor as measured (tests/data/PROVENANCE.md).
   static FaceBillboard astronautHead(const std::string& path, double face_width_mm);
   static Anchor astronautHeadAnchor();
+  // The photo as BGR (PNG or JPEG); throws std::runtime_error naming sim.face_image and the file.
+  static cv::Mat readFaceImage(const std::string& path);
   // The anchor of any photo, measured with the cascade at several scales (the box moves a
   // little from scale to scale); throws std::runtime_error when no face is found.
   static Anchor measureAnchor(const cv::Mat& photo, const std::string& cascade_path);
