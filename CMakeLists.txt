@@ -39,6 +39,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(MOSQUITTO REQUIRED IMPORTED_TARGET libmosquitto)
 
 # Where the cascades live on Debian (opencv-data); compiled in as the default.
 set(VERGENCE_CASCADE_DIR "/usr/share/opencv4/haarcascades" CACHE PATH "Haar cascade folder")
@@ -56,6 +57,7 @@ configure_file(cmake/build_paths.hpp.in ${CMAKE_BINARY_DIR}/generated/vergence/b
 target_include_directories(vergence_core PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(vergence_core PUBLIC
   ${OpenCV_LIBS} nlohmann_json::nlohmann_json PkgConfig::HTTPLIB PkgConfig::TURBOJPEG PkgConfig::PNG
+  PkgConfig::MOSQUITTO
   Threads::Threads util)
 
 add_executable(vergence-server server/main.cpp)

@@ -31,6 +31,7 @@ RUN apt-get update \
       libcpp-httplib0.11 \
       libturbojpeg0 \
       libpng16-16 \
+      libmosquitto1 \
       opencv-data \
  && apt-get clean \
  && rm -rf /var/lib/apt/lists/*

@@ -10,14 +10,15 @@ build_packages=(
   libopencv-dev opencv-data
   libcpp-httplib-dev nlohmann-json3-dev
   libturbojpeg0-dev libjpeg62-turbo-dev libpng-dev
+  libmosquitto-dev
   libgtest-dev libgmock-dev
 )
-# What the tests drive the server with: stream readers, a pty peer, the browser, Prometheus's
-# own metrics parser (promtool).
+# What the tests drive the server with: stream readers, a pty peer, the browser, an MQTT
+# broker, Prometheus's own metrics parser (promtool).
 test_packages=(
   ffmpeg socat curl python3 python3-yaml
   chromium fonts-dejavu-core systemd
-  prometheus
+  mosquitto prometheus
 )
 
 want=("${build_packages[@]}")

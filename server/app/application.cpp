@@ -1,9 +1,14 @@
 // Wiring and ordered start/stop of rig, loop, hub and HTTP server.
 #include "vergence/app/application.hpp"
 
+#include <unistd.h>
+
+#include "vergence/build_paths.hpp"
+
 #include "vergence/api/static_files.hpp"
 #include "vergence/app/rig_factory.hpp"
 #include "vergence/calibration/calibration_json.hpp"
+#include "vergence/mqtt/mqtt_commands.hpp"
 #include "vergence/rig/on_exit.hpp"
 
 namespace vergence::app {
@@ -40,16 +45,34 @@ int Application::start() {
   loop_->start();
   running_ = true;
   try {
-    return http_->start();
+    const int port = http_->start();
+    startMqtt();
+    return port;
   } catch (...) {
     stop();
     throw;
   }
 }
 
+void Application::startMqtt() {
+  if (!config_.mqtt) return;
+  mqtt::MqttBridgeOptions options;
+  char host_name[256] = {};
+  if (gethostname(host_name, sizeof host_name - 1) != 0) host_name[0] = '\0';
+  options.public_url = config_.mqtt->public_url.empty()
+                           ? mqtt::defaultPublicUrl(config_.http.bind, port(), host_name)
+                           : config_.mqtt->public_url;
+  // The token is resolved by now (http.token, http.token_file or VERGENCE_TOKEN, or generated).
+  options.control = mqtt::mqttControlEnabled(*config_.mqtt, !config_.http.token.empty());
+  options.version = VERGENCE_VERSION;
+  mqtt_ = std::make_unique<mqtt::MqttBridge>(*config_.mqtt, options, *services_);
+  mqtt_->start();
+}
+
 void Application::stop() {
   if (!running_) return;
   running_ = false;
+  if (mqtt_) mqtt_->stop();
   hub_.close();   // wakes every stream and event client so their pool threads return
   http_->stop();
   experiments_->shutdown();  // it watches the loop: it ends before the loop does

@@ -11,6 +11,7 @@
 
 #include "json_reader.hpp"
 #include "vergence/config/access_token.hpp"
+#include "mqtt_config.hpp"
 
 namespace vergence {
 
@@ -376,6 +377,7 @@ Config configFromJson(const json& document) {
     sr.finish();
   }
   if (const json* v = r.object("recordings")) readRecordings(JsonReader(*v, "recordings"), config.recordings);
+  if (const json* v = r.object("mqtt")) config.mqtt = config_detail::readMqtt(JsonReader(*v, "mqtt"));
   r.finish();
   validateConfig(config);
   return config;
@@ -459,7 +461,7 @@ json configToJson(const Config& c) {
   sim["maestro_limits"] = maestro_limits;
   if (c.sim.noise_sigma) sim["noise_sigma"] = *c.sim.noise_sigma;
   if (c.sim.blur_sigma) sim["blur_sigma"] = *c.sim.blur_sigma;
-  return {
+  json out = {
       {"http", {{"bind", c.http.bind}, {"port", c.http.port},
                 {"max_stream_clients", c.http.max_stream_clients}, {"web_root", c.http.web_root},
                 {"max_queued_connections", c.http.max_queued_connections},
@@ -508,6 +510,8 @@ json configToJson(const Config& c) {
                       {"replay_loop", c.recordings.replay_loop}}},
       {"calibration", {{"file", c.calibration.file}}},
   };
+  if (c.mqtt) out["mqtt"] = config_detail::mqttToJson(*c.mqtt);
+  return out;
 }
 
 }  // namespace vergence

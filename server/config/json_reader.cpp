@@ -90,6 +90,17 @@ void JsonReader::boolean(const std::string& key, bool& out) {
   out = v.get<bool>();
 }
 
+void JsonReader::optionalBoolean(const std::string& key, std::optional<bool>& out) {
+  if (!has(key)) return;
+  const auto& v = value(key);
+  if (v.is_null()) {
+    out.reset();
+    return;
+  }
+  if (!v.is_boolean()) fail(key, show(v) + " is not true, false or null");
+  out = v.get<bool>();
+}
+
 void JsonReader::string(const std::string& key, std::string& out, bool allow_empty) {
   if (!has(key)) return;
   const auto& v = value(key);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -30,6 +31,8 @@ class JsonReader {
   void integer64(const std::string& key, std::int64_t& out, long long low, long long high);
   void unsignedInteger(const std::string& key, unsigned& out);
   void boolean(const std::string& key, bool& out);
+  // true, false, or null / absent for "not set" (configToJson echoes an unset one as null).
+  void optionalBoolean(const std::string& key, std::optional<bool>& out);
   void string(const std::string& key, std::string& out, bool allow_empty = false);
   // A string that must be one of `choices`; returns its index, or -1 when the key is absent.
   int choice(const std::string& key, const std::vector<std::string>& choices);

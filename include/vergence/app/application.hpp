@@ -18,6 +18,7 @@
 #include "vergence/loop/control_loop.hpp"
 #include "vergence/loop/frame_tee.hpp"
 #include "vergence/record/recorder.hpp"
+#include "vergence/mqtt/mqtt_bridge.hpp"
 #include "vergence/rig/rig.hpp"
 
 namespace vergence::app {
@@ -31,9 +32,11 @@ class Application {
   Application(const Application&) = delete;
   Application& operator=(const Application&) = delete;
 
-  // Starts the loop, then serves HTTP; returns the bound port. Throws when it cannot bind.
+  // Starts the loop, then serves HTTP, then MQTT (when configured); returns the bound port.
+  // Throws when it cannot bind.
   int start();
-  // Streams end, HTTP stops, the loop stops, the servos do what servos.on_exit says. Idempotent.
+  // MQTT says offline, streams end, HTTP stops, the loop stops, the servos do what
+  // servos.on_exit says. Idempotent.
   void stop();
 
   int port() const { return http_->port(); }
@@ -44,9 +47,12 @@ class Application {
   record::Recorder& recorder() { return *recorder_; }
   rig::Rig& rig() { return *rig_; }
   const api::HttpServer& http() const { return *http_; }
+  // The MQTT bridge while running with an "mqtt" section, else nullptr.
+  const mqtt::MqttBridge* mqtt() const { return mqtt_.get(); }
 
  private:
   void applyOnExit();
+  void startMqtt();
 
   Config config_;
   std::unique_ptr<rig::Rig> rig_;
@@ -62,6 +68,7 @@ class Application {
   api::RequestCounters requests_;
   std::unique_ptr<api::Services> services_;
   std::unique_ptr<api::HttpServer> http_;
+  std::unique_ptr<mqtt::MqttBridge> mqtt_;
   bool running_ = false;
 };
 

@@ -192,6 +192,27 @@ struct CalibrationConfig {
   std::string file;  // empty: <state.dir>/calibration.json
 };
 
+// MQTT telemetry and control (off when the "mqtt" key is absent): the status on
+// <prefix>/status, commands on <prefix>/set/mode, <prefix>/recenter, <prefix>/look, and Home
+// Assistant discovery. The password is read from password_file at load and never echoed.
+struct MqttConfig {
+  std::string host = "127.0.0.1";
+  int port = 1883;
+  std::string prefix = "vergence";   // topic prefix, no wildcards
+  std::string client_id;             // empty: the broker's client library picks one
+  std::string username;              // empty: no login
+  std::string password_file;         // its first line is the password
+  std::string password;              // from password_file; never printed
+  double rate_hz = 1.0;              // status publications per second (and on every change)
+  std::optional<bool> control;       // unset: on unless an HTTP token is set
+  bool discovery = true;             // Home Assistant MQTT discovery
+  std::string discovery_prefix = "homeassistant";
+  std::string public_url;            // the dashboard's address for others; empty: from http
+  std::string device_name = "Vergence head";
+  int keepalive_s = 30;
+  int reconnect_max_s = 30;          // reconnect backoff doubles from 1 s up to this
+};
+
 struct Config {
   HttpConfig http;
   CamerasConfig cameras;
@@ -203,6 +224,7 @@ struct Config {
   StateConfig state;
   RecordingsConfig recordings;
   CalibrationConfig calibration;
+  std::optional<MqttConfig> mqtt;
 
   bool simulatedServos() const { return servos.device == "sim"; }
   bool simulatedCameras() const { return cameras.left == "sim" || cameras.right == "sim"; }
