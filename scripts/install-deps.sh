@@ -14,11 +14,11 @@ build_packages=(
   libgtest-dev libgmock-dev
 )
 # What the tests drive the server with: stream readers, a pty peer, the browser, an MQTT
-# broker, Prometheus's own metrics parser (promtool).
+# broker and its command-line clients, Prometheus's own metrics parser (promtool).
 test_packages=(
   ffmpeg socat curl python3 python3-yaml
   chromium fonts-dejavu-core systemd
-  mosquitto prometheus
+  mosquitto mosquitto-clients prometheus
 )
 
 want=("${build_packages[@]}")

@@ -63,7 +63,8 @@ class MqttBridge::Session {
       }
       socket_open_ = false;
       setConnected(false);
-      lost("connection to " + config_.host + ":" + std::to_string(config_.port) + " lost: " + error);
+      // After a refused login the broker hangs up: that is the refusal again, already logged.
+      if (!refused_) lost("connection to " + config_.host + ":" + std::to_string(config_.port) + " lost: " + error);
       next_attempt = Clock::now() + pause;
       pause = std::min(pause * 2, std::chrono::seconds(config_.reconnect_max_s));
     }
@@ -96,7 +97,8 @@ class MqttBridge::Session {
   }
 
   void onConnected(int code) {
-    if (code != 0) {
+    refused_ = code != 0;
+    if (refused_) {
       lost("the broker refused the connection: " + MqttClient::connackText(code));
       return;
     }
@@ -206,6 +208,7 @@ class MqttBridge::Session {
   MqttClient client_;
   bool socket_open_ = false;
   bool connected_ = false;
+  bool refused_ = false;  // the last CONNACK said no
   Clock::time_point connect_started_{};
   json last_status_;
   Clock::time_point last_published_{};
