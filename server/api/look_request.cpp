@@ -11,10 +11,12 @@ namespace {
 using nlohmann::json;
 
 // A finite number at body[key], or the reason it is not one (naming `path`).
-std::variant<double, std::string> finiteNumber(const json& body, const std::string& key, const std::string& path) {
+std::variant<double, std::string> finiteNumber(const json& body, const std::string& key,
+                                               const std::string& path) {
   const auto it = body.find(key);
   if (it == body.end()) return path + " is missing";
-  if (!it->is_number() || !std::isfinite(it->get<double>())) return path + ": " + jsonText(*it) + " is not a finite number";
+  if (!it->is_number() || !std::isfinite(it->get<double>()))
+    return path + ": " + jsonText(*it) + " is not a finite number";
   return it->get<double>();
 }
 
@@ -44,7 +46,8 @@ std::variant<LookRequest, std::string> parseLookRequest(const json& body) {
   }
   request.eye = *eye == "left" ? geometry::Eye::Left : geometry::Eye::Right;
   const auto pixel = body.find("pixel");
-  if (pixel == body.end() || !pixel->is_object()) return std::string("pixel must be an object {x, y}");
+  if (pixel == body.end() || !pixel->is_object())
+    return std::string("pixel must be an object {x, y}");
   for (const char* axis : {"x", "y"}) {
     const auto value = finiteNumber(*pixel, axis, axis);
     if (const auto* error = std::get_if<std::string>(&value)) return *error;

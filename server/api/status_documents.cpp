@@ -28,11 +28,12 @@ struct Check {
 Check cameraCheck(const rig::StereoCameraStatus& cameras) {
   Check check;
   const int down = (cameras.left.ok ? 0 : 1) + (cameras.right.ok ? 0 : 1);
-  for (const auto& [name, camera] : {std::pair{"left", &cameras.left}, std::pair{"right", &cameras.right}}) {
+  for (const auto& [name, camera] :
+       {std::pair{"left", &cameras.left}, std::pair{"right", &cameras.right}}) {
     if (!camera->ok) {
       check.add(down == 2 ? Level::Down : Level::Degraded,
-                std::string(name) + " camera (" + camera->source + "): " +
-                    (camera->error.empty() ? "no frames" : camera->error));
+                std::string(name) + " camera (" + camera->source +
+                    "): " + (camera->error.empty() ? "no frames" : camera->error));
     }
   }
   return check;
@@ -42,23 +43,28 @@ Check servoCheck(const loop::LoopStatus& status) {
   const rig::ServoControllerStatus& servos = status.servo_controller;
   Check check;
   if (!servos.connected && !servos.dry_run) {
-    check.add(Level::Degraded, "servos (" + servos.device + "): " + (servos.error.empty() ? "not connected" : servos.error));
+    check.add(Level::Degraded, "servos (" + servos.device +
+                                   "): " + (servos.error.empty() ? "not connected" : servos.error));
   }
   if (servos.error_bits != 0) {
     std::ostringstream reason;
-    reason << "servos: " << servos.errors_description << " (Get Errors 0x" << std::hex << servos.error_bits << ")";
+    reason << "servos: " << servos.errors_description << " (Get Errors 0x" << std::hex
+           << servos.error_bits << ")";
     check.add(Level::Degraded, reason.str());
   }
   for (const loop::StoredLimit& l : status.stored_limits) {
     const std::string side = l.upper ? "max" : "min";
-    check.add(Level::Degraded,
-              std::string("servos: the Maestro clamps ") + jointName(l.joint) + " (channel " + std::to_string(l.channel) +
-                  ") at " + std::to_string(l.limit_qus) + " qus, its stored " + side + "imum; servos.joints." +
-                  jointName(l.joint) + "." + side + "_qus is " + std::to_string(l.configured_qus) +
-                  " (widen the channel's range in the Maestro's settings, or narrow the configuration)");
+    check.add(
+        Level::Degraded,
+        std::string("servos: the Maestro clamps ") + jointName(l.joint) + " (channel " +
+            std::to_string(l.channel) + ") at " + std::to_string(l.limit_qus) +
+            " qus, its stored " + side + "imum; servos.joints." + jointName(l.joint) + "." + side +
+            "_qus is " + std::to_string(l.configured_qus) +
+            " (widen the channel's range in the Maestro's settings, or narrow the configuration)");
   }
   if (servos.writer_failures > 0 && !servos.writer_last_failure.empty()) {
-    check.add(Level::Degraded, "servos: the writer thread failed " + std::to_string(servos.writer_failures) +
+    check.add(Level::Degraded, "servos: the writer thread failed " +
+                                   std::to_string(servos.writer_failures) +
                                    " times, last: " + servos.writer_last_failure);
   }
   return check;
@@ -72,17 +78,19 @@ Check loopCheck(const loop::LoopStatus& status, double camera_fps, bool have_fra
   const rig::ServoControllerStatus& servos = status.servo_controller;
   if (servos.watchdog_tripped) {
     std::ostringstream reason;
-    reason << "loop: no cycle completed for " << servos.loop_silent_s << " s (watchdog limit " << servos.watchdog_limit_s
-           << " s): the head is held where it was";
+    reason << "loop: no cycle completed for " << servos.loop_silent_s << " s (watchdog limit "
+           << servos.watchdog_limit_s << " s): the head is held where it was";
     check.add(Level::Down, reason.str());
   }
   if (status.restarting) {
-    check.add(Level::Down, "loop: failed, the head stopped (servos.on_exit), restarting after a backoff: " +
-                               status.last_loop_failure);
+    check.add(Level::Down,
+              "loop: failed, the head stopped (servos.on_exit), restarting after a backoff: " +
+                  status.last_loop_failure);
   } else if (status.loop_failures > 0 && status.last_loop_failure_age_s < kRecentFailureS) {
     std::ostringstream reason;
-    reason << "loop: restarted " << static_cast<int>(status.last_loop_failure_age_s) << " s ago after a failure ("
-           << status.loop_failures << " so far): " << status.last_loop_failure;
+    reason << "loop: restarted " << static_cast<int>(status.last_loop_failure_age_s)
+           << " s ago after a failure (" << status.loop_failures
+           << " so far): " << status.last_loop_failure;
     check.add(Level::Degraded, reason.str());
   }
   if (!have_frame) check.add(Level::Down, "loop: no frame processed yet");
@@ -119,10 +127,12 @@ HealthReport healthReport(Services& services) {
   const loop::LoopStatus status = services.loop.status();
   const Check cameras = cameraCheck(status.cameras);
   const Check servos = servoCheck(status);
-  const Check loop = loopCheck(status, services.config.get().cameras.fps, services.hub.latest() != nullptr);
+  const Check loop =
+      loopCheck(status, services.config.get().cameras.fps, services.hub.latest() != nullptr);
   const Level overall = std::max({cameras.level, servos.level, loop.level});
   std::vector<std::string> reasons;
-  for (const Check* c : {&cameras, &servos, &loop}) reasons.insert(reasons.end(), c->reasons.begin(), c->reasons.end());
+  for (const Check* c : {&cameras, &servos, &loop})
+    reasons.insert(reasons.end(), c->reasons.begin(), c->reasons.end());
   return {{{"state", levelName(overall)},
            {"reasons", reasons},
            {"checks",

@@ -9,7 +9,8 @@ namespace {
 
 // MQTT topic levels: no wildcards, no empty level, nothing the broker would refuse.
 void checkTopicPrefix(const JsonReader& r, const std::string& key, const std::string& prefix) {
-  if (prefix.find_first_of("+#") != std::string::npos) r.fail(key, "\"" + prefix + "\" contains an MQTT wildcard (+ or #)");
+  if (prefix.find_first_of("+#") != std::string::npos)
+    r.fail(key, "\"" + prefix + "\" contains an MQTT wildcard (+ or #)");
   if (prefix.front() == '/' || prefix.back() == '/' || prefix.find("//") != std::string::npos) {
     r.fail(key, "\"" + prefix + "\" has an empty topic level (a leading, trailing or double /)");
   }
@@ -47,7 +48,8 @@ MqttConfig readMqtt(JsonReader r) {
   r.string("discovery_prefix", m.discovery_prefix);
   checkTopicPrefix(r, "discovery_prefix", m.discovery_prefix);
   r.string("public_url", m.public_url, true);
-  if (!m.public_url.empty() && m.public_url.rfind("http://", 0) != 0 && m.public_url.rfind("https://", 0) != 0) {
+  if (!m.public_url.empty() && m.public_url.rfind("http://", 0) != 0 &&
+      m.public_url.rfind("https://", 0) != 0) {
     r.fail("public_url", "\"" + m.public_url + "\" is not an http:// or https:// URL");
   }
   while (!m.public_url.empty() && m.public_url.back() == '/') m.public_url.pop_back();

@@ -24,19 +24,18 @@ MqttTopics::MqttTopics(const std::string& prefix)
 
 std::string nodeId(const std::string& prefix) {
   std::string id;
-  for (const unsigned char c : prefix) id += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '_';
+  for (const unsigned char c : prefix)
+    id += std::isalnum(c) ? static_cast<char>(std::tolower(c)) : '_';
   return id;
 }
 
 std::vector<MqttMessage> discoveryMessages(const DiscoveryInfo& info) {
   const MqttTopics topics(info.prefix);
   const std::string node = nodeId(info.prefix);
-  const json device = {{"identifiers", {"vergence_" + node}},
-                       {"name", info.device_name},
-                       {"manufacturer", "vergence"},
-                       {"model", "active stereo camera head"},
-                       {"sw_version", info.version},
-                       {"configuration_url", info.public_url + "/"}};
+  const json device = {
+      {"identifiers", {"vergence_" + node}}, {"name", info.device_name},
+      {"manufacturer", "vergence"},          {"model", "active stereo camera head"},
+      {"sw_version", info.version},          {"configuration_url", info.public_url + "/"}};
   const auto entity = [&](const std::string& object, const std::string& name) {
     return json{{"name", name},
                 {"unique_id", node + "_" + object},
@@ -52,16 +51,17 @@ std::vector<MqttMessage> discoveryMessages(const DiscoveryInfo& info) {
   std::vector<MqttMessage> messages;
   json depth = entity("depth", "Depth");
   // A null depth (no fixation yet) renders "None", which Home Assistant takes as unknown.
-  depth.update({{"state_topic", topics.status},
-                {"value_template", "{{ value_json.depth_mm }}"},
-                {"unit_of_measurement", "mm"},
-                {"device_class", "distance"},
-                {"state_class", "measurement"},
-                {"suggested_display_precision", 0},
-                {"json_attributes_topic", topics.status},
-                {"json_attributes_template",
-                 "{{ {'error_bar_mm': value_json.depth_sigma_mm, 'fixation_mm': value_json.fixation_mm, "
-                 "'converged': value_json.converged, 'mode': value_json.mode} | tojson }}"}});
+  depth.update(
+      {{"state_topic", topics.status},
+       {"value_template", "{{ value_json.depth_mm }}"},
+       {"unit_of_measurement", "mm"},
+       {"device_class", "distance"},
+       {"state_class", "measurement"},
+       {"suggested_display_precision", 0},
+       {"json_attributes_topic", topics.status},
+       {"json_attributes_template",
+        "{{ {'error_bar_mm': value_json.depth_sigma_mm, 'fixation_mm': value_json.fixation_mm, "
+        "'converged': value_json.converged, 'mode': value_json.mode} | tojson }}"}});
   messages.push_back({configTopic("sensor", "depth"), text(depth)});
 
   json error_bar = entity("depth_error", "Depth error bar");

@@ -18,7 +18,9 @@ bool notableChange(const json& before, const json& after) {
     if (at(before, json::json_pointer(key)) != at(after, json::json_pointer(key))) return true;
   }
   for (const char* key : {"/depth_mm", "/faces/left", "/faces/right"}) {
-    if (at(before, json::json_pointer(key)).is_null() != at(after, json::json_pointer(key)).is_null()) return true;
+    if (at(before, json::json_pointer(key)).is_null() !=
+        at(after, json::json_pointer(key)).is_null())
+      return true;
   }
   return false;
 }

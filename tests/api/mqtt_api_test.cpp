@@ -2,6 +2,7 @@
 // subscriber sees, commands from the broker moving the head, bad payloads ignored, the
 // control rule, and a broker restart survived.
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "api/api_fixture.hpp"
@@ -12,7 +13,9 @@ namespace {
 
 using nlohmann::json;
 
-json parsed(const ReceivedMessage& m) { return json::parse(m.payload, nullptr, false); }
+json parsed(const ReceivedMessage& m) {
+  return json::parse(m.payload, nullptr, false);
+}
 
 class MqttApi : public ::testing::Test {
  protected:
@@ -26,9 +29,12 @@ class MqttApi : public ::testing::Test {
     config.mqtt = mqtt;
     if (adjust) adjust(config);
     app_ = startApp(config);
-    ASSERT_TRUE(eventually([&] { return app_->mqtt()->status().connected; })) << app_->mqtt()->status().last_error;
+    ASSERT_TRUE(eventually([&] { return app_->mqtt()->status().connected; }))
+        << app_->mqtt()->status().last_error;
   }
-  std::string url(const std::string& path = "") const { return "http://127.0.0.1:" + std::to_string(app_->port()) + path; }
+  std::string url(const std::string& path = "") const {
+    return "http://127.0.0.1:" + std::to_string(app_->port()) + path;
+  }
   json status() const { return request(app_->port(), "GET", "/api/status").body; }
 
   MosquittoBroker broker_;
@@ -48,18 +54,21 @@ TEST_F(MqttApi, StatusCarriesDepthAnglesAndHealthAndAvailabilityIsRetained) {
   EXPECT_NEAR(s["depth_mm"].get<double>(), 600, 30);
   EXPECT_TRUE(s["depth_sigma_mm"].is_number());
   EXPECT_NEAR(s["fixation_mm"]["z"].get<double>(), 600, 30);
-  for (const char* joint : {"pan", "tilt", "left", "right"}) EXPECT_TRUE(s["servos"][joint]["angle_deg"].is_number());
+  for (const char* joint : {"pan", "tilt", "left", "right"})
+    EXPECT_TRUE(s["servos"][joint]["angle_deg"].is_number());
   EXPECT_EQ(s["health"]["state"], "ok");
   EXPECT_TRUE(s["health"]["checks"].contains("cameras"));
 
   // A subscriber that comes later finds the head's availability kept by the broker.
-  const auto online = client.waitFor("test/head/availability", [](const ReceivedMessage& m) { return m.payload == "online"; });
+  const auto online = client.waitFor(
+      "test/head/availability", [](const ReceivedMessage& m) { return m.payload == "online"; });
   ASSERT_TRUE(online);
   EXPECT_TRUE(online->retained);
   // Published at the rate as well as on change: more statuses keep coming while nothing changes.
   const std::size_t before = client.count("test/head/status");
-  EXPECT_TRUE(client.waitFor("test/head/status", [](const ReceivedMessage&) { return true; },
-                             std::chrono::seconds(20), before + 3));
+  EXPECT_TRUE(client.waitFor(
+      "test/head/status", [](const ReceivedMessage&) { return true; }, std::chrono::seconds(20),
+      before + 3));
 }
 
 TEST_F(MqttApi, DiscoveryDescribesTheHeadForHomeAssistant) {
@@ -74,18 +83,22 @@ TEST_F(MqttApi, DiscoveryDescribesTheHeadForHomeAssistant) {
   EXPECT_EQ(d["device"]["configuration_url"], url("/"));
   EXPECT_EQ(d["availability_topic"], "test/head/availability");
 
-  const auto select = client.waitFor("homeassistant/select/test_head/mode/config", [](const ReceivedMessage& m) { return !m.payload.empty(); });
+  const auto select = client.waitFor("homeassistant/select/test_head/mode/config",
+                                     [](const ReceivedMessage& m) { return !m.payload.empty(); });
   ASSERT_TRUE(select);
   EXPECT_EQ(parsed(*select)["options"], json(loop::ControlLoop::modes()));
-  const auto button = client.waitFor("homeassistant/button/test_head/recenter/config", [](const ReceivedMessage& m) { return !m.payload.empty(); });
+  const auto button = client.waitFor("homeassistant/button/test_head/recenter/config",
+                                     [](const ReceivedMessage& m) { return !m.payload.empty(); });
   ASSERT_TRUE(button);
   EXPECT_EQ(parsed(*button)["payload_press"], "PRESS");
-  const auto image = client.waitFor("homeassistant/image/test_head/left_eye/config", [](const ReceivedMessage&) { return true; });
+  const auto image = client.waitFor("homeassistant/image/test_head/left_eye/config",
+                                    [](const ReceivedMessage&) { return true; });
   ASSERT_TRUE(image);
   EXPECT_EQ(parsed(*image)["url_topic"], "test/head/snapshot_url");
 
   // The image entity's URL is the snapshot, and the server answers it with a JPEG.
-  const auto snapshot = client.waitFor("test/head/snapshot_url", [](const ReceivedMessage&) { return true; });
+  const auto snapshot =
+      client.waitFor("test/head/snapshot_url", [](const ReceivedMessage&) { return true; });
   ASSERT_TRUE(snapshot);
   EXPECT_EQ(snapshot->payload, url("/snapshot/left.jpg"));
   httplib::Client http("127.0.0.1", app_->port());
@@ -101,13 +114,18 @@ TEST_F(MqttApi, CommandsFromTheBrokerMoveTheHead) {
   client.publish("test/head/set/mode", "manual");
   ASSERT_TRUE(waitForStatus(app_->port(), [](const json& s) { return s["mode"] == "manual"; }));
 
-  ASSERT_EQ(request(app_->port(), "POST", "/api/jog", json{{"joint", "pan"}, {"delta_deg", 10}}).status, 200);
-  ASSERT_TRUE(waitForStatus(app_->port(), [](const json& s) { return s["servos"]["pan"]["angle_deg"] > 9; }));
+  ASSERT_EQ(
+      request(app_->port(), "POST", "/api/jog", json{{"joint", "pan"}, {"delta_deg", 10}}).status,
+      200);
+  ASSERT_TRUE(waitForStatus(app_->port(),
+                            [](const json& s) { return s["servos"]["pan"]["angle_deg"] > 9; }));
   client.publish("test/head/recenter", "PRESS");  // Home Assistant's button
-  ASSERT_TRUE(waitForStatus(app_->port(), [](const json& s) { return s["servos"]["pan"]["position_qus"] == 5984; }));
+  ASSERT_TRUE(waitForStatus(
+      app_->port(), [](const json& s) { return s["servos"]["pan"]["position_qus"] == 5984; }));
 
   client.publish("test/head/look", R"({"point_mm": {"x": 200, "y": 0, "z": 800}})");
-  EXPECT_TRUE(waitForStatus(app_->port(), [](const json& s) { return s["servos"]["pan"]["angle_deg"] > 2; }));
+  EXPECT_TRUE(waitForStatus(app_->port(),
+                            [](const json& s) { return s["servos"]["pan"]["angle_deg"] > 2; }));
   EXPECT_EQ(app_->mqtt()->status().commands, 3u);  // mode, recenter, look (the jog was HTTP)
   EXPECT_EQ(app_->mqtt()->status().ignored, 0u);
 }
@@ -122,7 +140,8 @@ TEST_F(MqttApi, BadPayloadsAreIgnoredWithAReason) {
   ASSERT_TRUE(ignoredBecomes(1));
   std::string modes;
   for (const auto& m : loop::ControlLoop::modes()) modes += (modes.empty() ? "" : ", ") + m;
-  EXPECT_EQ(app_->mqtt()->status().last_ignored, "test/head/set/mode: \"sideways\" is not one of " + modes);
+  EXPECT_EQ(app_->mqtt()->status().last_ignored,
+            "test/head/set/mode: \"sideways\" is not one of " + modes);
   client.publish("test/head/look", "{\"point_mm\": ");
   ASSERT_TRUE(ignoredBecomes(2));
   EXPECT_NE(app_->mqtt()->status().last_ignored.find("is not valid JSON"), std::string::npos);
@@ -133,7 +152,8 @@ TEST_F(MqttApi, BadPayloadsAreIgnoredWithAReason) {
       << app_->mqtt()->status().last_ignored;
   client.publish("test/head/look", std::string(70000, ' '));
   ASSERT_TRUE(ignoredBecomes(4));
-  EXPECT_EQ(app_->mqtt()->status().last_ignored, "test/head/look: 70000 bytes, more than a command may have (65536)");
+  EXPECT_EQ(app_->mqtt()->status().last_ignored,
+            "test/head/look: 70000 bytes, more than a command may have (65536)");
   // Still listening: a good command after the bad ones works.
   EXPECT_EQ(status()["mode"], "geometric");
   client.publish("test/head/set/mode", "gradual");
@@ -146,7 +166,8 @@ TEST_F(MqttApi, ARetainedCommandIsNotReplayed) {
     early.publish("test/head/set/mode", "manual", /*retain=*/true);
   }
   TestMqttClient observer(broker_.port(), {"test/head/set/mode"});
-  ASSERT_TRUE(observer.waitFor("test/head/set/mode", [](const ReceivedMessage& m) { return m.retained; }));
+  ASSERT_TRUE(
+      observer.waitFor("test/head/set/mode", [](const ReceivedMessage& m) { return m.retained; }));
   startServer();
   ASSERT_TRUE(eventually([&] { return app_->mqtt()->status().ignored == 1; }));
   EXPECT_NE(app_->mqtt()->status().last_ignored.find("a retained command"), std::string::npos);
@@ -160,16 +181,20 @@ TEST_F(MqttApi, WithControlOffTheHeadTakesNoCommands) {
   startServer([](Config& c) { c.mqtt->control = false; });
   EXPECT_FALSE(app_->mqtt()->status().control);
   // No command entities for Home Assistant: their configs are removed (empty, retained).
-  const auto select = client.waitFor("homeassistant/select/test_head/mode/config", [](const ReceivedMessage&) { return true; });
+  const auto select = client.waitFor("homeassistant/select/test_head/mode/config",
+                                     [](const ReceivedMessage&) { return true; });
   ASSERT_TRUE(select);
   EXPECT_EQ(select->payload, "");
-  ASSERT_TRUE(client.waitFor("homeassistant/sensor/test_head/depth/config", [](const ReceivedMessage& m) { return !m.payload.empty(); }));
+  ASSERT_TRUE(client.waitFor("homeassistant/sensor/test_head/depth/config",
+                             [](const ReceivedMessage& m) { return !m.payload.empty(); }));
 
   client.publish("test/head/set/mode", "manual");
   client.publish("test/head/recenter", "PRESS");
   // Three more publications at 5 Hz after the commands went out, and the mode has not moved.
   const std::size_t after = client.count("test/head/status");
-  ASSERT_TRUE(client.waitFor("test/head/status", [](const ReceivedMessage&) { return true; }, std::chrono::seconds(20), after + 3));
+  ASSERT_TRUE(client.waitFor(
+      "test/head/status", [](const ReceivedMessage&) { return true; }, std::chrono::seconds(20),
+      after + 3));
   EXPECT_EQ(status()["mode"], "geometric");
   EXPECT_EQ(app_->mqtt()->status().commands, 0u);
   EXPECT_EQ(app_->mqtt()->status().ignored, 0u);  // not even received: nothing was subscribed
@@ -181,17 +206,21 @@ TEST_F(MqttApi, ReconnectsWhenTheBrokerRestarts) {
   broker_.stop();
   ASSERT_TRUE(eventually([&] { return !app_->mqtt()->status().connected; }));
   EXPECT_FALSE(app_->mqtt()->status().last_error.empty());
-  EXPECT_EQ(request(app_->port(), "GET", "/api/status").status, 200);  // the head goes on regardless
+  EXPECT_EQ(request(app_->port(), "GET", "/api/status").status,
+            200);  // the head goes on regardless
 
   broker_.start();  // the same port, an empty broker: nothing retained survives
-  ASSERT_TRUE(eventually([&] { return app_->mqtt()->status().connected; }, std::chrono::seconds(30)))
+  ASSERT_TRUE(
+      eventually([&] { return app_->mqtt()->status().connected; }, std::chrono::seconds(30)))
       << app_->mqtt()->status().last_error;
   EXPECT_EQ(app_->mqtt()->status().connects, 2u);
   TestMqttClient client(broker_.port(), {"test/head/#"});
-  const auto online = client.waitFor("test/head/availability", [](const ReceivedMessage& m) { return m.payload == "online"; });
+  const auto online = client.waitFor(
+      "test/head/availability", [](const ReceivedMessage& m) { return m.payload == "online"; });
   ASSERT_TRUE(online) << "availability not announced again after the reconnect";
   EXPECT_TRUE(online->retained);
-  ASSERT_TRUE(client.waitFor("test/head/status", [](const ReceivedMessage& m) { return parsed(m).is_object(); }));
+  ASSERT_TRUE(client.waitFor("test/head/status",
+                             [](const ReceivedMessage& m) { return parsed(m).is_object(); }));
   client.publish("test/head/set/mode", "manual");
   EXPECT_TRUE(waitForStatus(app_->port(), [](const json& s) { return s["mode"] == "manual"; }));
 }
@@ -199,15 +228,18 @@ TEST_F(MqttApi, ReconnectsWhenTheBrokerRestarts) {
 TEST_F(MqttApi, AStopSaysOffline) {
   startServer();
   TestMqttClient client(broker_.port(), {"test/head/availability"});
-  ASSERT_TRUE(client.waitFor("test/head/availability", [](const ReceivedMessage& m) { return m.payload == "online"; }));
+  ASSERT_TRUE(client.waitFor("test/head/availability",
+                             [](const ReceivedMessage& m) { return m.payload == "online"; }));
   const std::size_t before = client.count("test/head/availability");
   app_->stop();
-  const auto offline = client.waitFor("test/head/availability", [](const ReceivedMessage& m) { return m.payload == "offline"; },
-                                      std::chrono::seconds(20), before);
+  const auto offline = client.waitFor(
+      "test/head/availability", [](const ReceivedMessage& m) { return m.payload == "offline"; },
+      std::chrono::seconds(20), before);
   ASSERT_TRUE(offline);
   // And the broker keeps it for the next subscriber.
   TestMqttClient later(broker_.port(), {"test/head/availability"});
-  const auto kept = later.waitFor("test/head/availability", [](const ReceivedMessage& m) { return m.retained; });
+  const auto kept =
+      later.waitFor("test/head/availability", [](const ReceivedMessage& m) { return m.retained; });
   ASSERT_TRUE(kept);
   EXPECT_EQ(kept->payload, "offline");
 }

@@ -3,6 +3,7 @@
 
 #include <arpa/inet.h>
 #include <fcntl.h>
+#include <mosquitto.h>
 #include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
@@ -15,8 +16,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-
-#include <mosquitto.h>
 
 extern char** environ;
 
@@ -64,18 +63,20 @@ bool eventually(const std::function<bool()>& predicate, std::chrono::seconds tim
 
 MosquittoBroker::MosquittoBroker(const std::string& extra) : port_(freeLoopbackPort()) {
   if (::access(kMosquitto, X_OK) != 0) {
-    throw std::runtime_error(std::string(kMosquitto) + " missing (Debian package mosquitto; scripts/install-deps.sh)");
+    throw std::runtime_error(std::string(kMosquitto) +
+                             " missing (Debian package mosquitto; scripts/install-deps.sh)");
   }
-  folder_ = (std::filesystem::temp_directory_path() / ("vergence-mosquitto-" + std::to_string(::getpid()) + "-" +
-                                                        std::to_string(port_)))
+  folder_ = (std::filesystem::temp_directory_path() /
+             ("vergence-mosquitto-" + std::to_string(::getpid()) + "-" + std::to_string(port_)))
                 .string();
   std::filesystem::create_directories(folder_);
-  std::ofstream(folder_ + "/mosquitto.conf") << "listener " << port_ << " 127.0.0.1\n"
-                                             << "persistence false\n"
-                                             << "log_dest stderr\n"
-                                             << "log_type all\n"
-                                             << (extra.find("allow_anonymous") == std::string::npos ? "allow_anonymous true\n" : "")
-                                             << extra << "\n";
+  std::ofstream(folder_ + "/mosquitto.conf")
+      << "listener " << port_ << " 127.0.0.1\n"
+      << "persistence false\n"
+      << "log_dest stderr\n"
+      << "log_type all\n"
+      << (extra.find("allow_anonymous") == std::string::npos ? "allow_anonymous true\n" : "")
+      << extra << "\n";
   start();
 }
 
@@ -90,10 +91,12 @@ void MosquittoBroker::start() {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   const std::string log_path = folder_ + "/mosquitto.log";
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_APPEND, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   const std::string conf = folder_ + "/mosquitto.conf";
-  char* argv[] = {const_cast<char*>(kMosquitto), const_cast<char*>("-c"), const_cast<char*>(conf.c_str()), nullptr};
+  char* argv[] = {const_cast<char*>(kMosquitto), const_cast<char*>("-c"),
+                  const_cast<char*>(conf.c_str()), nullptr};
   const int rc = posix_spawn(&pid_, kMosquitto, &actions, nullptr, argv, environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) {
@@ -101,7 +104,8 @@ void MosquittoBroker::start() {
     throw std::runtime_error("cannot start mosquitto");
   }
   if (!eventually([&] { return accepts(port_); }, std::chrono::seconds(20))) {
-    throw std::runtime_error("mosquitto does not accept connections on " + std::to_string(port_) + ":\n" + log());
+    throw std::runtime_error("mosquitto does not accept connections on " + std::to_string(port_) +
+                             ":\n" + log());
   }
 }
 
@@ -120,7 +124,8 @@ std::string MosquittoBroker::log() const {
   return text.str();
 }
 
-TestMqttClient::TestMqttClient(int port, std::vector<std::string> patterns) : patterns_(std::move(patterns)) {
+TestMqttClient::TestMqttClient(int port, std::vector<std::string> patterns)
+    : patterns_(std::move(patterns)) {
   mosquitto_lib_init();
   handle_ = mosquitto_new(nullptr, true, this);
   if (handle_ == nullptr) throw std::runtime_error("mosquitto_new failed");
@@ -148,11 +153,12 @@ void TestMqttClient::onConnect(mosquitto* handle, void* self, int code) {
 
 void TestMqttClient::onMessage(mosquitto*, void* self, const mosquitto_message* message) {
   auto* client = static_cast<TestMqttClient*>(self);
-  ReceivedMessage received{message->topic,
-                           message->payloadlen > 0 ? std::string(static_cast<const char*>(message->payload),
-                                                                 message->payloadlen)
-                                                   : std::string(),
-                           message->retain};
+  ReceivedMessage received{
+      message->topic,
+      message->payloadlen > 0
+          ? std::string(static_cast<const char*>(message->payload), message->payloadlen)
+          : std::string(),
+      message->retain};
   std::lock_guard lock(client->mutex_);
   client->messages_.push_back(std::move(received));
   client->arrived_.notify_all();
@@ -161,8 +167,8 @@ void TestMqttClient::onMessage(mosquitto*, void* self, const mosquitto_message* 
 void TestMqttClient::publish(const std::string& topic, const std::string& payload, bool retain) {
   // Before the first connection the library queues nothing: wait for it (bounded).
   for (int attempt = 0; attempt < 200; ++attempt) {
-    if (mosquitto_publish(handle_, nullptr, topic.c_str(), static_cast<int>(payload.size()), payload.data(), 1,
-                          retain) == MOSQ_ERR_SUCCESS) {
+    if (mosquitto_publish(handle_, nullptr, topic.c_str(), static_cast<int>(payload.size()),
+                          payload.data(), 1, retain) == MOSQ_ERR_SUCCESS) {
       return;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -170,9 +176,9 @@ void TestMqttClient::publish(const std::string& topic, const std::string& payloa
   throw std::runtime_error("the test client cannot publish on " + topic);
 }
 
-std::optional<ReceivedMessage> TestMqttClient::waitFor(const std::string& topic,
-                                                       const std::function<bool(const ReceivedMessage&)>& predicate,
-                                                       std::chrono::seconds timeout, std::size_t from) {
+std::optional<ReceivedMessage> TestMqttClient::waitFor(
+    const std::string& topic, const std::function<bool(const ReceivedMessage&)>& predicate,
+    std::chrono::seconds timeout, std::size_t from) {
   std::unique_lock lock(mutex_);
   std::size_t seen = 0;
   std::size_t next = 0;

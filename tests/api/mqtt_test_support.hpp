@@ -54,10 +54,9 @@ class TestMqttClient {
   void publish(const std::string& topic, const std::string& payload, bool retain = false);
   // The first message on `topic` (in arrival order, from the `from`th on) that satisfies
   // `predicate`, waiting at most `timeout`; nullopt when none came.
-  std::optional<ReceivedMessage> waitFor(const std::string& topic,
-                                         const std::function<bool(const ReceivedMessage&)>& predicate,
-                                         std::chrono::seconds timeout = std::chrono::seconds(20),
-                                         std::size_t from = 0);
+  std::optional<ReceivedMessage> waitFor(
+      const std::string& topic, const std::function<bool(const ReceivedMessage&)>& predicate,
+      std::chrono::seconds timeout = std::chrono::seconds(20), std::size_t from = 0);
   std::size_t count(const std::string& topic) const;
   std::optional<ReceivedMessage> last(const std::string& topic) const;
 
@@ -73,6 +72,7 @@ class TestMqttClient {
 };
 
 // Polls `predicate` every 50 ms for at most `timeout`.
-bool eventually(const std::function<bool()>& predicate, std::chrono::seconds timeout = std::chrono::seconds(20));
+bool eventually(const std::function<bool()>& predicate,
+                std::chrono::seconds timeout = std::chrono::seconds(20));
 
 }  // namespace vergence::testing

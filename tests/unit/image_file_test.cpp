@@ -1,15 +1,15 @@
 // Stills read with libpng and TurboJPEG agree with OpenCV's own codecs; bad files are refused
 // naming the file.
-#include "vergence/build_paths.hpp"
+#include "vergence/rig/image_file.hpp"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "vergence/rig/image_file.hpp"
+#include "vergence/build_paths.hpp"
 
 namespace vergence::rig {
 namespace {
@@ -18,7 +18,8 @@ const std::string kFace = std::string(VERGENCE_TEST_DATA_DIR) + "/astronaut-head
 
 std::string tempFile(const std::string& name, const std::vector<std::uint8_t>& bytes) {
   const auto path = std::filesystem::temp_directory_path() / ("vergence-image-file-" + name);
-  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+  std::ofstream(path, std::ios::binary)
+      .write(reinterpret_cast<const char*>(bytes.data()), bytes.size());
   return path.string();
 }
 
@@ -67,18 +68,21 @@ TEST(ImageFile, BadFilesAreRefusedNamingTheFile) {
   EXPECT_NE(errorOf(missing).find(missing + ": cannot be read"), std::string::npos);
 
   const std::string text = tempFile("text.png", {'h', 'e', 'l', 'l', 'o'});
-  EXPECT_NE(errorOf(text).find(text + ": neither PNG nor JPEG"), std::string::npos) << errorOf(text);
+  EXPECT_NE(errorOf(text).find(text + ": neither PNG nor JPEG"), std::string::npos)
+      << errorOf(text);
 
   std::vector<std::uint8_t> png = fileBytes(kFace);
   png.resize(png.size() / 2);
   const std::string half_png = tempFile("half.png", png);
-  EXPECT_NE(errorOf(half_png).find(half_png + ": PNG decoding failed"), std::string::npos) << errorOf(half_png);
+  EXPECT_NE(errorOf(half_png).find(half_png + ": PNG decoding failed"), std::string::npos)
+      << errorOf(half_png);
 
   std::vector<std::uint8_t> jpeg;
   ASSERT_TRUE(cv::imencode(".jpg", cv::imread(kFace), jpeg));
   jpeg.resize(jpeg.size() / 2);
   const std::string half_jpeg = tempFile("half.jpg", jpeg);
-  EXPECT_NE(errorOf(half_jpeg).find(half_jpeg + ": JPEG decoding failed"), std::string::npos) << errorOf(half_jpeg);
+  EXPECT_NE(errorOf(half_jpeg).find(half_jpeg + ": JPEG decoding failed"), std::string::npos)
+      << errorOf(half_jpeg);
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 // The "mqtt" section: off when absent, the contract's keys, refusals naming the key, the
 // password read from its file and never echoed.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
-#include <string>
-
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "vergence/config/config_loader.hpp"
 
@@ -34,7 +34,8 @@ std::string writeFile(const std::string& name, const std::string& text) {
 TEST(MqttConfig, OffWhenAbsentAndTheContractsExampleLoads) {
   EXPECT_FALSE(configFromJson(json::object()).mqtt.has_value());
   EXPECT_FALSE(configToJson(configFromJson(json::object())).contains("mqtt"));
-  const Config c = configFromJson(json::parse(R"({"mqtt": {"host": "127.0.0.1", "port": 1883, "prefix": "vergence"}})"));
+  const Config c = configFromJson(
+      json::parse(R"({"mqtt": {"host": "127.0.0.1", "port": 1883, "prefix": "vergence"}})"));
   ASSERT_TRUE(c.mqtt.has_value());
   EXPECT_EQ(c.mqtt->host, "127.0.0.1");
   EXPECT_EQ(c.mqtt->port, 1883);
@@ -51,14 +52,17 @@ TEST(MqttConfig, RefusalsNameTheKey) {
   EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"prefix": "head/"}})")),
             "mqtt.prefix: \"head/\" has an empty topic level (a leading, trailing or double /)");
   EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"prefix": ""}})")), "mqtt.prefix: must not be empty");
-  EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"rate_hz": 0}})")), "mqtt.rate_hz: 0 is outside 0.01..30");
-  EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"control": "yes"}})")), "mqtt.control: \"yes\" is not true, false or null");
+  EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"rate_hz": 0}})")),
+            "mqtt.rate_hz: 0 is outside 0.01..30");
+  EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"control": "yes"}})")),
+            "mqtt.control: \"yes\" is not true, false or null");
   EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"public_url": "head.local:8080"}})")),
             "mqtt.public_url: \"head.local:8080\" is not an http:// or https:// URL");
   EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"passwd": "x"}})")), "mqtt.passwd: unknown key");
   EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"password_file": "/nonexistent/mqtt"}})")),
             "mqtt.password_file: needs mqtt.username");
-  EXPECT_EQ(refusal(json::parse(R"({"mqtt": {"username": "head", "password_file": "/nonexistent/mqtt"}})")),
+  EXPECT_EQ(refusal(json::parse(
+                R"({"mqtt": {"username": "head", "password_file": "/nonexistent/mqtt"}})")),
             "mqtt.password_file: /nonexistent/mqtt cannot be read");
   const std::string empty = writeFile("empty", "\nsecond line\n");
   EXPECT_EQ(refusal({{"mqtt", {{"username", "head"}, {"password_file", empty}}}}),
@@ -67,7 +71,8 @@ TEST(MqttConfig, RefusalsNameTheKey) {
 
 TEST(MqttConfig, ThePasswordComesFromItsFileAndIsNeverEchoed) {
   const std::string file = writeFile("password", "s3cret-Passw0rd\r\nignored\n");
-  const json document = {{"mqtt", {{"username", "head"}, {"password_file", file}, {"control", true}}}};
+  const json document = {
+      {"mqtt", {{"username", "head"}, {"password_file", file}, {"control", true}}}};
   const Config c = configFromJson(document);
   EXPECT_EQ(c.mqtt->password, "s3cret-Passw0rd");
   const json echoed = configToJson(c);
@@ -79,7 +84,8 @@ TEST(MqttConfig, ThePasswordComesFromItsFileAndIsNeverEchoed) {
 
 TEST(MqttConfig, TheEchoLoadsBackTheSame) {
   // PATCH /api/config merges into the echo and loads it again: an unset control (null) too.
-  const Config c = configFromJson(json::parse(R"({"mqtt": {"prefix": "lab/head-1", "public_url": "http://head.local:8080/"}})"));
+  const Config c = configFromJson(json::parse(
+      R"({"mqtt": {"prefix": "lab/head-1", "public_url": "http://head.local:8080/"}})"));
   const json echoed = configToJson(c);
   EXPECT_TRUE(echoed["mqtt"]["control"].is_null());
   EXPECT_EQ(echoed["mqtt"]["public_url"], "http://head.local:8080");

@@ -1,10 +1,12 @@
 // MQTT without a broker: the topics, the Home Assistant discovery documents, the command
 // payloads, the control rule and the "publish now" rule.
+#include "vergence/mqtt/mqtt_topics.hpp"
+
 #include <gtest/gtest.h>
+
 #include <nlohmann/json.hpp>
 
 #include "vergence/mqtt/mqtt_commands.hpp"
-#include "vergence/mqtt/mqtt_topics.hpp"
 #include "vergence/mqtt/status_change.hpp"
 
 namespace vergence::mqtt {
@@ -15,7 +17,8 @@ using nlohmann::json;
 const std::vector<std::string> kModes{"gradual", "geometric", "manual"};
 
 DiscoveryInfo info(bool control) {
-  return {"lab/head-1", "homeassistant", "Vergence head", "0.1.0", "http://head.local:8080", kModes, control};
+  return {"lab/head-1", "homeassistant", "Vergence head", "0.1.0", "http://head.local:8080",
+          kModes,       control};
 }
 
 json configOf(const std::vector<MqttMessage>& messages, const std::string& topic) {
@@ -78,7 +81,8 @@ TEST(MqttDiscovery, WithoutControlTheCommandEntitiesAreRemoved) {
 
 TEST(MqttCommands, PayloadsBecomeCommandsOrAReason) {
   const MqttTopics t("vergence");
-  const auto parse = [&](const std::string& topic, const std::string& payload, bool retained = false) {
+  const auto parse = [&](const std::string& topic, const std::string& payload,
+                         bool retained = false) {
     return parseCommand(t, kModes, topic, payload, retained);
   };
   ASSERT_TRUE(std::holds_alternative<SetModeCommand>(parse("vergence/set/mode", "manual\n")));
@@ -90,16 +94,19 @@ TEST(MqttCommands, PayloadsBecomeCommandsOrAReason) {
   EXPECT_EQ(*std::get<LookCommand>(look).request.point_mm, cv::Vec3d(10, -5, 700));
 
   const auto reason = [&](const MqttCommand& c) {
-    return std::holds_alternative<IgnoredMessage>(c) ? std::get<IgnoredMessage>(c).reason : "(a command)";
+    return std::holds_alternative<IgnoredMessage>(c) ? std::get<IgnoredMessage>(c).reason
+                                                     : "(a command)";
   };
   EXPECT_EQ(reason(parse("vergence/set/mode", "sideways")),
             "vergence/set/mode: \"sideways\" is not one of gradual, geometric, manual");
   EXPECT_EQ(reason(parse("vergence/set/mode", std::string("\xff\x01", 2))),
             "vergence/set/mode: \"??\" is not one of gradual, geometric, manual");
-  EXPECT_EQ(reason(parse("vergence/look", "{not json")), "vergence/look: \"{not json\" is not valid JSON");
+  EXPECT_EQ(reason(parse("vergence/look", "{not json")),
+            "vergence/look: \"{not json\" is not valid JSON");
   EXPECT_EQ(reason(parse("vergence/look", R"({"point_mm": {"x": 0, "z": 5}})")),
             "vergence/look: point_mm.y must be a finite number");
-  EXPECT_EQ(reason(parse("vergence/look", "[1, 2]")), "vergence/look: the body must be a JSON object");
+  EXPECT_EQ(reason(parse("vergence/look", "[1, 2]")),
+            "vergence/look: the body must be a JSON object");
   EXPECT_EQ(reason(parse("vergence/recenter", "PRESS", true)),
             "vergence/recenter: a retained command (it would repeat at every reconnect)");
   EXPECT_EQ(reason(parse("vergence/status", "{}")), "vergence/status: not a command topic");
@@ -125,17 +132,25 @@ TEST(MqttCommands, DefaultPublicUrl) {
 }
 
 TEST(MqttStatusChange, WhatIsPublishedAtOnce) {
-  const json base = {{"mode", "geometric"}, {"converged", false}, {"target", "tracking"}, {"depth_mm", 600.2},
-                     {"faces", {{"left", {{"x", 1}}}, {"right", nullptr}}}, {"health", {{"state", "ok"}}},
+  const json base = {{"mode", "geometric"},
+                     {"converged", false},
+                     {"target", "tracking"},
+                     {"depth_mm", 600.2},
+                     {"faces", {{"left", {{"x", 1}}}, {"right", nullptr}}},
+                     {"health", {{"state", "ok"}}},
                      {"frame", 10}};
   EXPECT_TRUE(notableChange(nullptr, base));
   json next = base;
   next["frame"] = 11;
   next["depth_mm"] = 600.9;
   EXPECT_FALSE(notableChange(base, next));
-  for (const auto& [pointer, value] : std::vector<std::pair<std::string, json>>{
-           {"/mode", "manual"}, {"/converged", true}, {"/target", "lost"}, {"/depth_mm", nullptr},
-           {"/faces/right", {{"x", 2}}}, {"/health/state", "degraded"}}) {
+  for (const auto& [pointer, value] :
+       std::vector<std::pair<std::string, json>>{{"/mode", "manual"},
+                                                 {"/converged", true},
+                                                 {"/target", "lost"},
+                                                 {"/depth_mm", nullptr},
+                                                 {"/faces/right", {{"x", 2}}},
+                                                 {"/health/state", "degraded"}}) {
     json changed = base;
     changed[json::json_pointer(pointer)] = value;
     EXPECT_TRUE(notableChange(base, changed)) << pointer;

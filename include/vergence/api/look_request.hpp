@@ -2,12 +2,11 @@
 // {"point_mm": {x, y, z}} or {"eye": "left"|"right", "pixel": {x, y}, "depth_mm": D}.
 #pragma once
 
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <variant>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 
 #include "vergence/geometry/head_kinematics.hpp"
 #include "vergence/loop/control_loop.hpp"

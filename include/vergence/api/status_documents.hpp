@@ -2,9 +2,8 @@
 // (/api/status, /api/health) and MQTT (<prefix>/status).
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "vergence/api/services.hpp"
 

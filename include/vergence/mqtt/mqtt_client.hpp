@@ -43,7 +43,8 @@ class MqttClient {
   bool loop(int timeout_ms, std::string& error);
   // Queued for sending; false when the library refused it (not connected, too big). `message_id`
   // identifies a QoS 1 publication in the `published` callback.
-  bool publish(const std::string& topic, const std::string& payload, int qos, bool retain, int* message_id = nullptr);
+  bool publish(const std::string& topic, const std::string& payload, int qos, bool retain,
+               int* message_id = nullptr);
   bool subscribe(const std::string& pattern, int qos);
   void disconnect();
 

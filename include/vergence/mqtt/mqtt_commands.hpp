@@ -31,8 +31,8 @@ inline constexpr std::size_t kMaxCommandBytes = 64 * 1024;
 
 // `retained`: the broker kept it from before; such a command would repeat at every reconnect,
 // so it is ignored.
-MqttCommand parseCommand(const MqttTopics& topics, const std::vector<std::string>& modes, const std::string& topic,
-                         const std::string& payload, bool retained);
+MqttCommand parseCommand(const MqttTopics& topics, const std::vector<std::string>& modes,
+                         const std::string& topic, const std::string& payload, bool retained);
 loop::CommandResult applyCommand(loop::ControlLoop& loop, const MqttCommand& command);
 
 // The contract's rule: control over MQTT is on by default only when no HTTP token is set; with

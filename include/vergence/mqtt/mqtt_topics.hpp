@@ -2,10 +2,9 @@
 // describe them: pure, so that both are tested without a broker.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace vergence::mqtt {
 
@@ -25,9 +24,9 @@ struct DiscoveryInfo {
   std::string discovery_prefix;  // Home Assistant's, "homeassistant"
   std::string device_name;
   std::string version;
-  std::string public_url;        // the dashboard, without a trailing /
+  std::string public_url;  // the dashboard, without a trailing /
   std::vector<std::string> modes;
-  bool control = true;           // false: no mode select, no recenter button
+  bool control = true;  // false: no mode select, no recenter button
 };
 
 struct MqttMessage {
