@@ -8,6 +8,7 @@
 #include "vergence/api/static_files.hpp"
 #include "vergence/app/rig_factory.hpp"
 #include "vergence/calibration/calibration_json.hpp"
+#include "vergence/log/log.hpp"
 #include "vergence/mqtt/mqtt_commands.hpp"
 #include "vergence/rig/on_exit.hpp"
 
@@ -56,6 +57,7 @@ int Application::start() {
 
 void Application::startMqtt() {
   if (!config_.mqtt) return;
+  log::addSecret(config_.mqtt->password);  // never in a log line, whatever a library says
   mqtt::MqttBridgeOptions options;
   char host_name[256] = {};
   if (gethostname(host_name, sizeof host_name - 1) != 0) host_name[0] = '\0';

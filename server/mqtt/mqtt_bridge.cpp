@@ -3,10 +3,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <iostream>
 
 #include "vergence/api/http_json.hpp"
 #include "vergence/api/status_documents.hpp"
+#include "vergence/log/log.hpp"
 #include "vergence/mqtt/mqtt_client.hpp"
 #include "vergence/mqtt/mqtt_commands.hpp"
 #include "vergence/mqtt/mqtt_topics.hpp"
@@ -45,7 +45,8 @@ class MqttBridge::Session {
           socket_open_ = true;
           connect_started_ = Clock::now();
         } else {
-          lost("cannot connect to " + config_.host + ":" + std::to_string(config_.port) + ": " + error);
+          lost("cannot connect to " + config_.host + ":" + std::to_string(config_.port) + ": " +
+               error);
           next_attempt = Clock::now() + pause;
           pause = std::min(pause * 2, std::chrono::seconds(config_.reconnect_max_s));
         }
@@ -56,7 +57,8 @@ class MqttBridge::Session {
       if (connected_) pause = std::chrono::seconds(1);
       if (alive && !connected_ && Clock::now() - connect_started_ > kConnectTimeout) {
         client_.disconnect();
-        error = "no answer from the broker within " + std::to_string(kConnectTimeout.count()) + " s";
+        error =
+            "no answer from the broker within " + std::to_string(kConnectTimeout.count()) + " s";
       } else if (alive) {
         if (connected_) publishStatusIfDue();
         continue;
@@ -64,7 +66,9 @@ class MqttBridge::Session {
       socket_open_ = false;
       setConnected(false);
       // After a refused login the broker hangs up: that is the refusal again, already logged.
-      if (!refused_) lost("connection to " + config_.host + ":" + std::to_string(config_.port) + " lost: " + error);
+      if (!refused_)
+        lost("connection to " + config_.host + ":" + std::to_string(config_.port) +
+             " lost: " + error);
       next_attempt = Clock::now() + pause;
       pause = std::min(pause * 2, std::chrono::seconds(config_.reconnect_max_s));
     }
@@ -73,8 +77,8 @@ class MqttBridge::Session {
 
  private:
   MqttClientOptions clientOptions() const {
-    return {config_.host, config_.port, config_.client_id, config_.username, config_.password,
-            config_.keepalive_s, topics_.availability, "offline"};
+    return {config_.host,     config_.port,        config_.client_id,    config_.username,
+            config_.password, config_.keepalive_s, topics_.availability, "offline"};
   }
 
   MqttClientCallbacks callbacks() {
@@ -93,7 +97,8 @@ class MqttBridge::Session {
   // Sleeps until `when` or a stop; false on a stop.
   bool waitUntil(const std::stop_token& stop, Clock::time_point when) {
     std::unique_lock lock(bridge_.mutex_);
-    return !bridge_.wake_.wait_until(lock, stop, when, [] { return false; }) && !stop.stop_requested();
+    return !bridge_.wake_.wait_until(lock, stop, when, [] { return false; }) &&
+           !stop.stop_requested();
   }
 
   void onConnected(int code) {
@@ -107,11 +112,13 @@ class MqttBridge::Session {
       ++bridge_.status_.connects;
     }
     setConnected(true);
-    bridge_.log("connected to " + config_.host + ":" + std::to_string(config_.port) + " as " + config_.prefix +
-                (bridge_.options_.control ? " (control on)" : " (control off)"));
+    log::info("mqtt", "connected to " + config_.host + ":" + std::to_string(config_.port) + " as " +
+                          config_.prefix +
+                          (bridge_.options_.control ? " (control on)" : " (control off)"));
     reported_error_.clear();
     if (bridge_.options_.control) {
-      for (const std::string* topic : {&topics_.set_mode, &topics_.recenter, &topics_.look}) client_.subscribe(*topic, 1);
+      for (const std::string* topic : {&topics_.set_mode, &topics_.recenter, &topics_.look})
+        client_.subscribe(*topic, 1);
     }
     if (config_.discovery) client_.subscribe(haStatusTopic(), 1);
     announce();
@@ -122,11 +129,14 @@ class MqttBridge::Session {
   // Availability, the snapshot URL and the discovery documents, all retained.
   void announce() {
     client_.publish(topics_.availability, "online", 1, true);
-    client_.publish(topics_.snapshot_url, bridge_.options_.public_url + "/snapshot/left.jpg", 1, true);
+    client_.publish(topics_.snapshot_url, bridge_.options_.public_url + "/snapshot/left.jpg", 1,
+                    true);
     if (!config_.discovery) return;
-    DiscoveryInfo info{config_.prefix, config_.discovery_prefix, config_.device_name, bridge_.options_.version,
-                       bridge_.options_.public_url, modes_, bridge_.options_.control};
-    for (const MqttMessage& m : discoveryMessages(info)) client_.publish(m.topic, m.payload, 1, m.retain);
+    DiscoveryInfo info{config_.prefix,           config_.discovery_prefix,    config_.device_name,
+                       bridge_.options_.version, bridge_.options_.public_url, modes_,
+                       bridge_.options_.control};
+    for (const MqttMessage& m : discoveryMessages(info))
+      client_.publish(m.topic, m.payload, 1, m.retain);
   }
 
   std::string haStatusTopic() const { return config_.discovery_prefix + "/status"; }
@@ -143,16 +153,16 @@ class MqttBridge::Session {
       ++bridge_.status_.commands;
       return;
     }
-    const std::string reason =
-        std::holds_alternative<IgnoredMessage>(command)
-            ? std::get<IgnoredMessage>(command).reason
-            : topic + ": refused: " + result.error + (result.detail.empty() ? "" : " (" + result.detail + ")");
+    const std::string reason = std::holds_alternative<IgnoredMessage>(command)
+                                   ? std::get<IgnoredMessage>(command).reason
+                                   : topic + ": refused: " + result.error +
+                                         (result.detail.empty() ? "" : " (" + result.detail + ")");
     {
       std::lock_guard lock(bridge_.mutex_);
       ++bridge_.status_.ignored;
       bridge_.status_.last_ignored = reason;
     }
-    bridge_.log("ignored " + reason);
+    log::warn("mqtt", "ignored " + reason);
   }
 
   void publishStatusIfDue() {
@@ -198,7 +208,8 @@ class MqttBridge::Session {
     }
     if (error == reported_error_) return;
     reported_error_ = error;
-    bridge_.log(error + "; retrying with a pause of up to " + std::to_string(config_.reconnect_max_s) + " s");
+    log::warn("mqtt", error + "; retrying with a pause of up to " +
+                          std::to_string(config_.reconnect_max_s) + " s");
   }
 
   MqttBridge& bridge_;
@@ -222,7 +233,9 @@ MqttBridge::MqttBridge(const MqttConfig& config, MqttBridgeOptions options, api:
   status_.control = options_.control;
 }
 
-MqttBridge::~MqttBridge() { stop(); }
+MqttBridge::~MqttBridge() {
+  stop();
+}
 
 void MqttBridge::start() {
   if (thread_.joinable()) return;
@@ -247,16 +260,10 @@ void MqttBridge::run(std::stop_token stop) {
     session.run(stop);
   } catch (const std::exception& e) {
     // MQTT is telemetry beside the head: losing it must not end the server.
-    log(std::string("stopped: ") + e.what());
+    log::error("mqtt", std::string("stopped: ") + e.what());
+  } catch (...) {
+    log::error("mqtt", "stopped: an unknown exception");
   }
-}
-
-void MqttBridge::log(const std::string& line) const {
-  if (options_.log) {
-    options_.log(line);
-    return;
-  }
-  std::cerr << ("vergence-server: mqtt: " + line + "\n") << std::flush;
 }
 
 }  // namespace vergence::mqtt

@@ -9,7 +9,6 @@
 
 #include <condition_variable>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <stop_token>
@@ -25,8 +24,6 @@ struct MqttBridgeOptions {
   std::string public_url;  // the dashboard, for discovery (snapshot URL, configuration_url)
   bool control = true;     // subscribe to the command topics (mqttControlEnabled)
   std::string version;     // the device's sw_version
-  // Where log lines go (without a trailing newline); default: stderr, "vergence-server: mqtt: ".
-  std::function<void(const std::string&)> log;
 };
 
 struct MqttBridgeStatus {
@@ -56,7 +53,6 @@ class MqttBridge {
  private:
   class Session;
   void run(std::stop_token stop);
-  void log(const std::string& line) const;
 
   MqttConfig config_;
   MqttBridgeOptions options_;
