@@ -39,7 +39,11 @@ RUN apt-get update \
 # video opens /dev/video*, dialout the Maestro's /dev/ttyACM*. compose.yaml adds the host's
 # group ids too (group_add), since the device nodes carry the host's numbers.
 RUN useradd --system --uid 10001 --user-group --groups video,dialout \
-      --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin vergence
+      --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin vergence \
+ && install -d -o vergence -g vergence -m 750 /var/lib/vergence
+# What must outlive the container (calibration, recordings, a generated token): state.dir of
+# the container's configs. compose mounts a named volume here; the rest of the root is read-only.
+VOLUME /var/lib/vergence
 
 COPY --from=build /stage/usr/local/bin/ /usr/local/bin/
 COPY --from=build /stage/usr/local/share/vergence/ /usr/local/share/vergence/

@@ -16,6 +16,8 @@ x-vergence: &vergence
   stop_grace_period: 10s
   ports:
     - "127.0.0.1:8080:8080"
+  # The image root is read-only; what must outlive the container (calibration, recordings, a
+  # generated token) goes to state.dir, /var/lib/vergence, a named volume (docs/deployment.md).
   read_only: true
   tmpfs:
     - /tmp
@@ -35,6 +37,7 @@ services:
     profiles: ["sim"]
     volumes:
       - ${VERGENCE_SIM_CONFIG:-../config/container-sim.json}:/etc/vergence/config.json:ro
+      - vergence-sim-state:/var/lib/vergence
 
   vergence:
     <<: *vergence
@@ -42,6 +45,7 @@ services:
     volumes:
       # Edit the host's file and restart the container; the server reads it once at start.
       - ${VERGENCE_CONFIG:-../config/container.json}:/etc/vergence/config.json:ro
+      - vergence-state:/var/lib/vergence
     # Host path on the left, the name config/container.json uses on the right. Two identical
     # webcams: give the left side as /dev/v4l/by-path/... so left and right never swap; the
     # Maestro: /dev/maestro once docker/99-maestro.rules is installed on the host.
@@ -54,3 +58,10 @@ services:
     group_add:
       - ${VIDEO_GID:-44}
       - ${DIALOUT_GID:-20}
+
+# Named volumes for state.dir: kept across `docker compose down` and image rebuilds (removed
+# only by `down --volumes`). The simulated rig has its own, so its calibration never reaches the
+# real head's.
+volumes:
+  vergence-state:
+  vergence-sim-state:

@@ -129,6 +129,25 @@ class ComposeTest(unittest.TestCase):
             self.assertFalse(service.get("privileged", False), name)
             self.assertIn("ALL", service.get("cap_drop", []), name)
 
+    def testStateIsANamedVolumeAtTheConfigsStateDir(self):
+        # The root is read-only; state.dir of each profile's config is a named volume, written
+        # by the server, and the two profiles do not share one.
+        expected = {"sim": "container-sim.json", "hardware": "container.json"}
+        names = set()
+        for profile, config_name in expected.items():
+            service = self.serviceWithProfile(profile)
+            self.assertIs(service.get("read_only"), True, profile)
+            state_dir = loadConfig(config_name)["state"]["dir"]
+            self.assertEqual(state_dir, "/var/lib/vergence")
+            mounts = [splitVolume(v) for v in service["volumes"] if splitVolume(v)[1] == state_dir]
+            self.assertEqual(len(mounts), 1, profile)
+            source, _, mode = mounts[0]
+            self.assertEqual(mode, "rw", profile)
+            self.assertNotIn("/", source, f"{profile}: {source} is a host path, not a named volume")
+            self.assertIn(source, self.compose.get("volumes") or {}, f"{source} is not declared")
+            names.add(source)
+        self.assertEqual(len(names), 2)
+
     def testInterpolationRefusesAVariableWithoutDefault(self):
         with self.assertRaises(KeyError):
             interpolate("${NOT_SET_ANYWHERE}")

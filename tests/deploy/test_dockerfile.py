@@ -1,4 +1,5 @@
 # docker/Dockerfile as text: the build stage uses the project's scripts, the runtime stage is lean.
+import json
 import os
 import re
 import subprocess
@@ -85,6 +86,18 @@ class DockerfileTest(unittest.TestCase):
         self.assertEqual(len(useradd), 1)
         self.assertRegex(useradd[0], r"--groups video,dialout\b")
         self.assertRegex(useradd[0], rf"\b{re.escape(users[0].args)}$")
+
+    def testStateDirIsAVolumeTheUserOwns(self):
+        # The configs' state.dir is the image's one volume, made before the user needs it and
+        # owned by that user (a new named volume takes the folder's owner and mode).
+        self.assertEqual([v.words() for v in self.runtime.all("VOLUME")], [["/var/lib/vergence"]])
+        user = self.runtime.all("USER")[0].args
+        made = [r.args for r in self.runtime.all("RUN") if "/var/lib/vergence" in r.args]
+        self.assertEqual(len(made), 1)
+        self.assertRegex(made[0], rf"install -d -o {user} -g {user} -m 7[0-5]0 /var/lib/vergence")
+        for name in ("container.json", "container-sim.json"):
+            with open(os.path.join(SOURCE_DIR, "config", name)) as f:
+                self.assertEqual(json.load(f)["state"]["dir"], "/var/lib/vergence", name)
 
     def testExposesAndBindsAllInterfacesInside(self):
         self.assertEqual([e.args for e in self.runtime.all("EXPOSE")], ["8080"])

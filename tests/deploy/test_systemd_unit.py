@@ -73,6 +73,13 @@ class UnitTextTest(unittest.TestCase):
         self.assertIn("char-ttyACM", allowed)
         self.assertEqual(self.one("DevicePolicy"), "closed")
 
+    def testStateGoesToItsOwnStateDirectory(self):
+        # ProtectSystem=strict leaves it nowhere else to write: the default state.dir ("state")
+        # is relative to the working directory, which is the unit's StateDirectory.
+        self.assertEqual(self.one("ProtectSystem"), "strict")
+        self.assertEqual(self.one("StateDirectory"), "vergence")
+        self.assertEqual(self.one("WorkingDirectory"), "/var/lib/vergence")
+
     def testIsEnabledForBoot(self):
         self.assertEqual(self.one("WantedBy", "Install"), "multi-user.target")
 
