@@ -8,7 +8,7 @@ JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
 CMAKE_FLAGS ?=
 
-.PHONY: help deps build run test test-sanitize bench experiment clean
+.PHONY: help deps build run test test-sanitize bench experiment image test-image clean
 
 help: ## list the targets
 	@echo "usage: make TARGET [BUILD=build] [CONFIG=config/default.json] [JOBS=N]"
@@ -53,6 +53,17 @@ experiment: build ## the depth experiment and the moving targets in full, in BUI
 	  --baseline 100,250 --profile ideal,seed-like --samples 5 --out $(BUILD)/experiments/depth
 	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --protocol moving \
 	  --profile ideal,seed-like --out $(BUILD)/experiments/moving
+
+# The container image (docker/Dockerfile) with Docker, or podman when no Docker daemon answers.
+image: ## build the container image vergence:latest (docker or podman)
+	bash scripts/build-image.sh
+
+# The image built for real and its server run from the image's root (tests/deploy/test_image.py):
+# minutes, and apt inside the build needs a Debian mirror, so it is not part of `make test`.
+test-image: ## build the image with podman and run its server from the image's root
+	bash scripts/install-deps.sh --image
+	mkdir -p $(BUILD)
+	python3 tests/deploy/run.py test_image $(abspath $(BUILD))
 
 clean: ## remove the build folders
 	rm -rf $(BUILD) $(ASAN_BUILD)

@@ -21,8 +21,22 @@ test_packages=(
   mosquitto mosquitto-clients prometheus
 )
 
-want=("${build_packages[@]}")
-if [ "${1:-}" != "--build-only" ]; then
+# `make test-image` only: an engine that needs no daemon (podman builds with chroot isolation),
+# the Debian base made from the mirror, and the test's runner.
+image_packages=(
+  podman mmdebstrap python3
+)
+
+case "${1:-}" in
+  "" | "--build-only" | "--image") ;;
+  *) echo "usage: $0 [--build-only | --image]" >&2; exit 2 ;;
+esac
+if [ "${1:-}" = "--image" ]; then
+  want=("${image_packages[@]}")
+else
+  want=("${build_packages[@]}")
+fi
+if [ -z "${1:-}" ]; then
   want+=("${test_packages[@]}")
   # Node.js may come from elsewhere on the machine (its own npm bundled); only ask Debian
   # for it when there is none, since Debian's nodejs and a foreign npm conflict.
@@ -47,7 +61,7 @@ else
 fi
 
 # playwright-core drives Debian's chromium in the browser tests; it brings no browser of its own.
-if [ "${1:-}" != "--build-only" ]; then
+if [ -z "${1:-}" ]; then
   here=$(cd "$(dirname "$0")/.." && pwd)
   if [ ! -d "$here/tests/browser/node_modules/playwright-core" ] && [ -f "$here/tests/browser/package.json" ]; then
     echo "install-deps: npm install in tests/browser"
