@@ -200,6 +200,25 @@ TEST_F(MqttApi, WithControlOffTheHeadTakesNoCommands) {
   EXPECT_EQ(app_->mqtt()->status().ignored, 0u);  // not even received: nothing was subscribed
 }
 
+// CONTRACT.md: MQTT control is on by default only when no HTTP token is set; with one it needs
+// "control": true in mqtt. (The loop is read directly: HTTP would want the token.)
+TEST_F(MqttApi, AnHttpTokenTurnsControlOffUnlessMqttAsksForIt) {
+  const std::string token(48, 'a');
+  startServer([&](Config& c) { c.http.token = token; });
+  EXPECT_FALSE(app_->mqtt()->status().control);
+  app_.reset();
+
+  startServer([&](Config& c) {
+    c.http.token = token;
+    c.mqtt->control = true;
+  });
+  EXPECT_TRUE(app_->mqtt()->status().control);
+  TestMqttClient client(broker_.port(), {});
+  client.publish("test/head/set/mode", "manual");
+  EXPECT_TRUE(eventually([&] { return app_->loop().status().mode == "manual"; }));
+  EXPECT_EQ(app_->mqtt()->status().commands, 1u);
+}
+
 TEST_F(MqttApi, ReconnectsWhenTheBrokerRestarts) {
   startServer();
   EXPECT_EQ(app_->mqtt()->status().connects, 1u);
