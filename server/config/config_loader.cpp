@@ -257,6 +257,7 @@ void readSim(JsonReader r, SimConfig& s) {
   if (r.has("blur_sigma")) { double v = 0; r.number("blur_sigma", v, 0, 50); s.blur_sigma = v; }
   r.string("face_image", s.face_image, true);
   r.number("face_width_mm", s.face_width_mm, 10, 2000);
+  r.string("maestro_pty", s.maestro_pty, true);
   if (const json* t = r.object("target")) {
     JsonReader tr(*t, r.pathOf("target"));
     if (int i = tr.choice("motion", kMotions); i >= 0) s.target.motion = static_cast<SimMotion>(i);
@@ -443,6 +444,7 @@ json configToJson(const Config& c) {
               {"timestamps", kSimTimestamps[c.sim.stamp_exposure ? 0 : 1]},
               {"face_image", c.sim.face_image},
               {"face_width_mm", c.sim.face_width_mm},
+              {"maestro_pty", c.sim.maestro_pty},
               {"chessboard", {{"columns", c.sim.chessboard.columns},
                               {"rows", c.sim.chessboard.rows},
                               {"square_mm", c.sim.chessboard.square_mm}}},

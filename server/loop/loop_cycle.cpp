@@ -82,6 +82,9 @@ void LoopCycle::send(const rig::JointPositions& targets) {
   // The controller clamps too; what it sent is what the head will do.
   targets_ = rig_.servos().lastTargets();
   settle_.commanded(targets_, rig_.clock().now());
+  still_check_ = true;
+  still_looks_ = 0;
+  still_reference_ = {};
   readings_.clear();
   converged_ = false;
 }
@@ -128,6 +131,7 @@ void LoopCycle::commandAngles(const geometry::HeadAngles& angles) {
     joints_[i].below_deadband = plan.below_deadband[i];
   }
   if (plan.empty()) return;
+  still_expected_ = {};  // a pointed look: no face whose shift is known
   send(plan.now);
   pending_return_ = plan.then;
   approach_ = plan.approach;
@@ -223,6 +227,8 @@ void LoopCycle::shiftTracks(const vision::StereoFaces& faces, const geometry::He
     if (!shift) continue;
     shifts[eye] = *shift;
     largest = std::max(largest, cv::norm(*shift));
+    still_expected_[eye] = face.centre + *shift;
+    still_shift_px_[eye] = cv::norm(*shift);
   }
   // The shift is known to a tenth of itself (depth and servo accuracy), plus a few pixels.
   finder_.shift(shifts, 3.0 + 0.1 * largest);
@@ -236,6 +242,7 @@ void LoopCycle::apply(const control::ControlCommand& command, const vision::Ster
   }
   if (plan.empty()) return;
   const geometry::HeadAngles from = angles();
+  still_expected_ = {};
   send(plan.now);
   pending_return_ = plan.then;
   approach_ = plan.approach;
@@ -298,9 +305,15 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     publish(frame, exposure, false);
     return;
   }
+  const vision::StereoFaces faces = finder_.find(frame);
+  if (still_check_ && !stillConfirmed(frame, faces)) {
+    ++skipped_;
+    ++still_checks_;
+    publish(frame, exposure, false);
+    return;
+  }
   ++processed_;
   ++frame_;  // the contract's `frame`: stereo frames measured, so "three new frames" are three
-  const vision::StereoFaces faces = finder_.find(frame);
   detect_ms_ = faces.detect_ms;
   for (int eye = 0; eye < 2; ++eye) faces_[eye] = toFaceBox(faces.eyes[eye]);
   updateTarget(faces);
@@ -314,6 +327,46 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     status_.match_score = faces.match_score;
   }
   publish(frame, exposure, true);
+}
+
+bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, const vision::StereoFaces& faces) {
+  // Cameras that stamp their exposure (or whose latency is known) say when a frame was taken,
+  // and the settle model alone decides. Without that, a frame the model calls at rest may
+  // have been exposed while the horns still moved, a latency later than its stamp says: the
+  // image decides then, the faces standing still from one frame to the next.
+  constexpr double kUncertainTimingS = 0.010;
+  constexpr double kStillPx = 1.0;  // the refined face centre's jitter is a few tenths
+  constexpr int kMostLooks = 10;    // a face that keeps moving by itself: act on it anyway
+  const double uncertainty =
+      std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
+  if (uncertainty < kUncertainTimingS) {
+    still_check_ = false;
+    return true;
+  }
+  std::array<std::optional<cv::Point2d>, 2> now;
+  bool any = false, same = true, arrived = true;
+  for (int eye = 0; eye < 2; ++eye) {
+    if (faces.eyes[eye]) {
+      now[eye] = faces.eyes[eye]->centre;
+      any = true;
+    }
+    if (now[eye].has_value() != still_reference_[eye].has_value()) same = false;
+    if (now[eye] && still_reference_[eye] && cv::norm(*now[eye] - *still_reference_[eye]) > kStillPx) {
+      same = false;
+    }
+    // A move that shifts the face by pixels shows in the image: until the face stands near
+    // where it puts it, the still frames may be from before the move.
+    if (now[eye] && still_expected_[eye] && still_shift_px_[eye] >= 3.0 &&
+        cv::norm(*now[eye] - *still_expected_[eye]) > std::max(2.0, 0.25 * still_shift_px_[eye])) {
+      arrived = false;
+    }
+  }
+  still_reference_ = now;
+  if (!any || (same && arrived && still_looks_ > 0) || ++still_looks_ > kMostLooks) {
+    still_check_ = false;
+    return true;
+  }
+  return false;
 }
 
 void LoopCycle::noFrame() {
@@ -360,6 +413,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.latency_ms = latency_ms_;
   s.detect_ms = detect_ms_;
   s.frames_skipped_settling = skipped_;
+  s.frames_still_check = still_checks_;
   s.frames_processed = processed_;
   s.frames_received = received_;
   s.fixations = fixations_;

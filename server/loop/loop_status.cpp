@@ -100,6 +100,7 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"latency_ms", s.latency_ms},
       {"detect_ms", s.detect_ms},
       {"frames_skipped_settling", s.frames_skipped_settling},
+      {"frames_still_check", s.frames_still_check},
       {"frames_processed", s.frames_processed},
       {"frames_received", s.frames_received},
       {"frames_dropped", s.frames_dropped},

@@ -97,9 +97,13 @@ SimulatedRig::SimulatedRig(const Config& config)
   };
   cameras_ = std::make_unique<SimulatedStereoCamera>(settings, renderer_, world, *clock_,
                                                      simulated_clock_.get());
+  if (!config.sim.maestro_pty.empty()) {
+    pty_ = std::make_unique<MaestroPty>(servos_->maestro(), config.sim.maestro_pty, "sim.maestro_pty");
+  }
 }
 
 SimulatedRig::~SimulatedRig() {
+  pty_.reset();  // no more bytes from another program
   cameras_.reset();  // stop rendering before anything it reads goes
   writer_.reset();
 }

@@ -163,6 +163,10 @@ struct SimConfig {
   SimChessboardConfig chessboard;
   SimTargetConfig target;
   std::array<StoredChannelLimits, 4> maestro_limits{};  // per joint, on its channel
+  // Non-empty: the simulated Maestro is served on a pseudo-terminal linked here as well, for
+  // another program to drive this simulated head as a real one (a second server's
+  // servos.device, with this server's streams as its cameras).
+  std::string maestro_pty;
 };
 
 // What must outlive the process (calibration, recordings, a generated token) lives under one

@@ -68,6 +68,7 @@ class LoopCycle {
   void measureDepth(const vision::StereoFaces& faces, double time_s);
   void updateTarget(const vision::StereoFaces& faces);
   void publish(const rig::StereoFrame& frame, double time_s, bool processed);
+  bool stillConfirmed(const rig::StereoFrame& frame, const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
 
   Config config_;
@@ -85,6 +86,16 @@ class LoopCycle {
   rig::JointPositions targets_{};
   std::optional<rig::JointPositions> pending_return_;  // the second half of an overshoot
   control::Approach approach_{};  // the side each horn last arrived from (move_planner.hpp)
+  // After a move, on cameras whose timing is uncertain: the faces of the last frame the settle
+  // model passed, which the next must repeat before the head counts as at rest.
+  bool still_check_ = false;
+  int still_looks_ = 0;
+  std::array<std::optional<cv::Point2d>, 2> still_reference_;
+  // Where the move puts a still face in each eye, and how far it shifts it: frames exposed
+  // before the horns started are still too, and must not pass for frames after the move.
+  std::array<std::optional<cv::Point2d>, 2> still_expected_;
+  std::array<double, 2> still_shift_px_{};
+  std::uint64_t still_checks_ = 0;  // frames held back by it
   std::array<std::optional<FaceBox>, 2> faces_;
   std::vector<double> readings_;          // depth readings since the last move
   std::optional<control::DepthReading> depth_;

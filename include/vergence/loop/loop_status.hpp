@@ -60,6 +60,9 @@ struct LoopStatus {
   double latency_ms = 0;             // capture to command, last cycle
   double detect_ms = 0;              // both eyes, last cycle
   std::uint64_t frames_skipped_settling = 0;
+  // Of those, the frames held back after a move until the faces stood still (cameras whose
+  // timing is uncertain: the image, not the settle model, says the head is at rest).
+  std::uint64_t frames_still_check = 0;
   std::uint64_t frames_processed = 0;  // searched and controlled (what `frame` counts)
   std::uint64_t frames_received = 0;   // every stereo frame, skipped ones included
   std::uint64_t frames_dropped = 0;

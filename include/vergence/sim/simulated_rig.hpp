@@ -11,6 +11,7 @@
 #include "vergence/rig/servo_writer.hpp"
 #include "vergence/rig/simulation_control.hpp"
 #include "vergence/sim/error_profile.hpp"
+#include "vergence/sim/maestro_pty.hpp"
 #include "vergence/sim/scene_renderer.hpp"
 #include "vergence/sim/simulated_servo_controller.hpp"
 #include "vergence/sim/simulated_stereo_camera.hpp"
@@ -56,7 +57,8 @@ class SimulatedRig final : public rig::Rig, public rig::SimulationControl {
   std::unique_ptr<rig::ServoWriter> writer_;
   std::unique_ptr<TargetMotion> target_;
   std::shared_ptr<const SceneRenderer> renderer_;
-  std::unique_ptr<SimulatedStereoCamera> cameras_;  // last: its thread reads all of the above
+  std::unique_ptr<SimulatedStereoCamera> cameras_;  // its thread reads all of the above
+  std::unique_ptr<MaestroPty> pty_;                  // sim.maestro_pty; goes first
 };
 
 std::unique_ptr<SimulatedRig> makeSimulatedRig(const Config& config);

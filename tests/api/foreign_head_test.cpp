@@ -1,0 +1,117 @@
+// A head the server knows only through its ports, as the real one: a simulated head with the
+// errors of real hardware (seed-like neutral, scale and lens errors, a deadband, servos slower
+// than the configuration says, a camera latency nobody told the server) serves its Maestro on
+// a pseudo-terminal and its cameras as MJPEG over HTTP. A second server, configured with the
+// nominal values only, drives it through its termios driver and its MJPEG reader, calibrates
+// it from known distances and measures depth. The truth stays in the head's process; the test
+// reads it there.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "api/api_fixture.hpp"
+
+using namespace vergence;
+using namespace vergence::testing;
+
+namespace {
+
+std::string tempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("vergence-foreign-" + name + "-" + std::to_string(::getpid())))
+      .string();
+}
+
+struct Reading {
+  double depth_mm = 0;
+  double true_mm = 0;
+};
+
+// The server's depth once it has converged on the target at `z_mm` (placed on the head), and the
+// head's true depth for its physical pose at that moment.
+std::optional<Reading> converge(int head_port, int server_port, double z_mm) {
+  const JsonReply placed = request(head_port, "PUT", "/api/sim/target",
+                                   nlohmann::json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", z_mm}}},
+                                                  {"motion", "fixed"}});
+  if (placed.status != 200) return std::nullopt;
+  // Converged on the new place: the eyes' vergence must have followed (a converged flag from
+  // before the move does not count), and stays so for a few status polls.
+  int calm = 0;
+  std::uint64_t last_frame = 0;
+  for (int i = 0; i < 600 && calm < 5; ++i) {
+    const JsonReply s = request(server_port, "GET", "/api/status");
+    const bool on = s.status == 200 && s.body["converged"].is_boolean() &&
+                    s.body["converged"].get<bool>() && s.body["depth_mm"].is_number() &&
+                    std::abs(s.body["depth_mm"].get<double>() - z_mm) < 0.4 * z_mm;
+    const std::uint64_t frame = s.body.value("frame", 0ull);
+    if (on && frame != last_frame) ++calm;
+    if (!on) calm = 0;
+    last_frame = frame;
+    ::usleep(50000);
+  }
+  if (calm < 5) return std::nullopt;
+  const JsonReply s = request(server_port, "GET", "/api/status");
+  const JsonReply truth = request(head_port, "GET", "/api/sim");
+  if (!s.body["depth_mm"].is_number()) return std::nullopt;
+  return Reading{s.body["depth_mm"].get<double>(), truth.body["true_depth_mm"].get<double>()};
+}
+
+}  // namespace
+
+TEST(ForeignHead, ASecondServerCalibratesAHeadItKnowsOnlyThroughItsPorts) {
+  Config head = apiTestConfig();
+  head.control.mode = "manual";  // its own loop commands nothing
+  head.sim.profile = "seed-like";
+  head.sim.seed = 3;
+  head.sim.latency_ms = 200;     // exposure to delivery, beyond what its stamps say
+  head.sim.stamp_exposure = false;
+  head.sim.maestro_pty = tempPath("maestro");
+  for (Joint joint : kAllJoints) head.servos.joint(joint).servo_speed_deg_s = 200;
+  auto head_app = startApp(head);
+  ASSERT_TRUE(head_app);
+  const std::string base = "http://127.0.0.1:" + std::to_string(head_app->port());
+
+  Config config = apiTestConfig();
+  config.servos.device = head.sim.maestro_pty;
+  config.cameras.left = base + "/stream/left.mjpg";
+  config.cameras.right = base + "/stream/right.mjpg";
+  config.control.mode = "geometric";
+  config.calibration.file = tempPath("calibration.json");
+  std::filesystem::remove(config.calibration.file);
+  auto server = startApp(config);
+  ASSERT_TRUE(server);
+  const int port = server->port();
+  const JsonReply first = request(port, "GET", "/api/status");
+  EXPECT_FALSE(first.body["cameras"]["simulated"].get<bool>()) << first.raw;
+
+  const double test_mm = 700;
+  const auto before = converge(head_app->port(), port, test_mm);
+  ASSERT_TRUE(before) << request(port, "GET", "/api/status").raw;
+  const double error_before = before->depth_mm - before->true_mm;
+
+  for (double distance : {300.0, 500.0, 1000.0}) {
+    ASSERT_EQ(request(head_app->port(), "PUT", "/api/sim/target",
+                      nlohmann::json{{"position_mm", {{"x", 0}, {"y", 0}, {"z", distance}}},
+                                     {"motion", "fixed"}})
+                  .status,
+              200);
+    const JsonReply sample =
+        request(port, "POST", "/api/calibration/samples", nlohmann::json{{"distance_mm", distance}});
+    ASSERT_EQ(sample.status, 200) << distance << ": " << sample.raw << "\n" << request(port, "GET", "/api/status").raw;
+  }
+  const JsonReply solved = request(port, "POST", "/api/calibration/solve", nlohmann::json::object());
+  ASSERT_EQ(solved.status, 200) << solved.raw;
+
+  const auto after = converge(head_app->port(), port, test_mm);
+  ASSERT_TRUE(after) << request(port, "GET", "/api/status").raw;
+  const double error_after = after->depth_mm - after->true_mm;
+  std::printf("foreign head at %.0f mm: uncalibrated %+.1f mm, calibrated %+.1f mm (true %.1f)\n",
+              test_mm, error_before, error_after, after->true_mm);
+  EXPECT_LT(std::abs(error_after), 0.02 * after->true_mm);
+  EXPECT_LT(std::abs(error_after), 0.5 * std::abs(error_before));
+  server.reset();
+  std::filesystem::remove(config.calibration.file);
+}
