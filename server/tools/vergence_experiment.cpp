@@ -32,7 +32,7 @@ constexpr const char* kUsage =
     "                           [--samples N] [--distances LIST] [--max-frames N] [--read-frames "
     "N]\n"
     "                           [--out DIR] [--quiet] [--protocol depth|moving]\n"
-    "                           [--calibrate LIST]\n"
+    "                           [--calibrate LIST] [--chessboard]\n"
     "  --config FILE     the simulated rig to run on (default: built-in defaults); sim.realtime "
     "is\n"
     "                    forced to false: the simulation is stepped, as fast as the machine "
@@ -52,6 +52,8 @@ constexpr const char* kUsage =
     "  --calibrate LIST  before each run, calibrate the head from known distances straight\n"
     "                    ahead (cm, e.g. 22,45,110: better not on the test list), as\n"
     "                    POST /api/calibration/samples and /solve do\n"
+    "  --chessboard      before the known distances (or alone), each eye's lens from the\n"
+    "                    simulated chessboard, as POST /api/calibration/procedures/chessboard\n"
     "  --protocol moving issue 11's moving targets (figure-eight at 100 and 300 mm/s, a step from\n"
     "                    150 to 30 cm) for every automatic mode (or those --mode lists); writes\n"
     "                    moving.json, moving.csv and moving.md\n"
@@ -68,6 +70,7 @@ struct Arguments {
   bool modes_given = false;
   std::string protocol = "depth";
   std::vector<double> calibrate_mm;  // known distances to calibrate from first
+  bool chessboard = false;           // each eye's lens from the board first
 };
 
 std::vector<std::string> splitList(const std::string& text) {
@@ -110,6 +113,10 @@ Arguments parseArguments(int argc, char** argv) {
     }
     if (arg == "--quiet") {
       args.quiet = true;
+      continue;
+    }
+    if (arg == "--chessboard") {
+      args.chessboard = true;
       continue;
     }
     if (i + 1 >= argc) throw std::invalid_argument(arg + " needs a value (or is unknown)");
@@ -215,6 +222,27 @@ void calibrate(const Config& run_config, loop::ControlLoop& loop, rig::Rig& rig,
   const std::string mode = loop.status().mode;
   loop.setMode("geometric");
   calibration::CalibrationService service(config, loop, rig, hub);
+  if (args.chessboard) {
+    if (!args.quiet) std::cerr << "chessboard: each eye's lens" << std::endl;
+    service.startProcedure("chessboard");
+    const nlohmann::json job = service.waitProcedure();
+    if (job.value("state", "") != "done") {
+      throw std::runtime_error("chessboard: " + job.value("message", std::string("failed")));
+    }
+    if (!args.quiet) {
+      for (const char* eye : {"left", "right"}) {
+        const nlohmann::json& r = job["result"][eye];
+        std::fprintf(stderr, "  %-5s fx %.2f fy %.2f cx %.2f cy %.2f k1 %.4f k2 %.4f\n", eye,
+                     r.value("fx", 0.0), r.value("fy", 0.0), r.value("cx", 0.0),
+                     r.value("cy", 0.0), r.value("k1", 0.0), r.value("k2", 0.0));
+      }
+    }
+  }
+  if (args.calibrate_mm.empty()) {
+    std::filesystem::remove(config.calibration.file);
+    loop.setMode(mode);
+    return;
+  }
   for (double distance : args.calibrate_mm) {
     rig.simulation()->placeTarget({0, 0, distance});
     if (!args.quiet) std::cerr << "calibration sample at " << distance / 10 << " cm" << std::endl;
@@ -243,7 +271,7 @@ experiment::RunOutput runOne(const Config& config, const std::string& mode, cons
   }
   hub::FrameHub hub;
   loop::ControlLoop loop(config, *rig, &hub);
-  if (!args.calibrate_mm.empty()) calibrate(config, loop, *rig, hub, args);
+  if (!args.calibrate_mm.empty() || args.chessboard) calibrate(config, loop, *rig, hub, args);
   experiment::SteppedObserver observer(loop);
   experiment::SimulatedPlacer placer(*simulation);
   experiment::Bench bench{loop, observer, placer, rig->clock()};
@@ -255,7 +283,8 @@ experiment::RunOutput runOne(const Config& config, const std::string& mode, cons
   experiment::RunOutput run;
   run.result = experiment::runDepthExperiment(bench, options, {}, callbacks);
   run.summary = experiment::summarise(
-      run.result, config, config.sim.profile + (args.calibrate_mm.empty() ? "" : ", calibrated"));
+      run.result, config, config.sim.profile + (args.calibrate_mm.empty() ? "" : ", calibrated") +
+                    (args.chessboard ? ", chessboard" : ""));
   run.name = experiment::runFolderName(run.summary);
   return run;
 }
