@@ -36,8 +36,13 @@ void header(std::ostringstream& out, int width, int height, const std::string& t
       << "\" viewBox=\"0 0 " << width << " " << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << width / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"14\">"
-      << xmlEscape(title) << "</text>\n";
+      << "<text x=\"" << width / 2 << "\" y=\"24\" text-anchor=\"middle\" font-size=\"14\"";
+  // A long title (a run's whole label) is squeezed into the width rather than cut at both ends.
+  const int room = width - 20;
+  if (static_cast<int>(title.size()) * 7 > room) {
+    out << " textLength=\"" << room << "\" lengthAdjust=\"spacingAndGlyphs\"";
+  }
+  out << ">" << xmlEscape(title) << "</text>\n";
 }
 
 void legend(std::ostringstream& out,
@@ -207,7 +212,11 @@ std::string barChartSvg(const BarChart& chart) {
     entries.emplace_back(chart.bar_names[b],
                          b < chart.bar_colours.size() ? chart.bar_colours[b] : "#888");
   }
-  legend(out, entries, kLeft + f.plotW() - 200, kTop + 14);
+  // Right-aligned to the longest name (about 6.5 px a character at 12 px), inside the plot.
+  std::size_t longest = 0;
+  for (const auto& e : entries) longest = std::max(longest, e.first.size());
+  const double legend_w = std::min(f.plotW() - 20, 16 + 6.5 * static_cast<double>(longest));
+  legend(out, entries, kLeft + f.plotW() - legend_w, kTop + 14);
   out << "</svg>\n";
   return out.str();
 }
