@@ -85,6 +85,7 @@ void LoopCycle::send(const rig::JointPositions& targets) {
   still_check_ = true;
   still_looks_ = 0;
   still_reference_ = {};
+  still_expected_ = {};  // apply() says where a face goes; a recenter or a jog does not
   readings_.clear();
   converged_ = false;
 }
@@ -131,7 +132,6 @@ void LoopCycle::commandAngles(const geometry::HeadAngles& angles) {
     joints_[i].below_deadband = plan.below_deadband[i];
   }
   if (plan.empty()) return;
-  still_expected_ = {};  // a pointed look: no face whose shift is known
   send(plan.now);
   pending_return_ = plan.then;
   approach_ = plan.approach;
@@ -242,7 +242,6 @@ void LoopCycle::apply(const control::ControlCommand& command, const vision::Ster
   }
   if (plan.empty()) return;
   const geometry::HeadAngles from = angles();
-  still_expected_ = {};
   send(plan.now);
   pending_return_ = plan.then;
   approach_ = plan.approach;
@@ -301,7 +300,10 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   if (pending_return_) {
     const rig::JointPositions back = *pending_return_;
     pending_return_.reset();
+    // The return completes the same move: the faces still go where apply() said.
+    const auto expected = still_expected_;
     send(back);
+    still_expected_ = expected;
     publish(frame, exposure, false);
     return;
   }
