@@ -308,7 +308,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     return;
   }
   const vision::StereoFaces faces = finder_.find(frame);
-  if (still_check_ && !stillConfirmed(frame, faces)) {
+  if (still_check_ && !stillConfirmed(frame, exposure, faces)) {
     ++skipped_;
     ++still_checks_;
     publish(frame, exposure, false);
@@ -331,14 +331,17 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   publish(frame, exposure, true);
 }
 
-bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, const vision::StereoFaces& faces) {
+bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
+                               const vision::StereoFaces& faces) {
   // Cameras that stamp their exposure (or whose latency is known) say when a frame was taken,
   // and the settle model alone decides. Without that, a frame the model calls at rest may
   // have been exposed while the horns still moved, a latency later than its stamp says: the
   // image decides then, the faces standing still from one frame to the next.
   constexpr double kUncertainTimingS = 0.010;
   constexpr double kStillPx = 1.0;  // the refined face centre's jitter is a few tenths
-  constexpr int kMostLooks = 10;    // a face that keeps moving by itself: act on it anyway
+  // A face that keeps moving by itself (a person, a video) is acted on anyway after this long,
+  // which covers the longest latency a camera is likely to hide (a 250 ms one was tested).
+  constexpr double kMostHoldS = 0.35;
   const double uncertainty =
       std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
   if (uncertainty < kUncertainTimingS) {
@@ -364,7 +367,8 @@ bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, const vision::Ster
     }
   }
   still_reference_ = now;
-  if (!any || (same && arrived && still_looks_ > 0) || ++still_looks_ > kMostLooks) {
+  if (still_looks_++ == 0) still_since_s_ = exposure_s;
+  if (!any || (same && arrived && still_looks_ > 1) || exposure_s - still_since_s_ > kMostHoldS) {
     still_check_ = false;
     return true;
   }

@@ -29,6 +29,9 @@ allow_anonymous false
 password_file $WORK/passwd
 persistence false
 log_dest stderr
+# Run as root, mosquitto drops to its own user, which cannot read a password file in a private
+# folder (a clean clone in a mktemp -d): stay who we are.
+user $(id -un)
 CONF
 /usr/sbin/mosquitto -c "$WORK/mosquitto.conf" 2>"$WORK/mosquitto.log" &
 BROKER_PID=$!
@@ -58,8 +61,14 @@ server_config "$WORK/config.json" "$WORK/mqtt-password"
 grep -q '"password_file"' "$WORK/check.out" || fail "--check-config does not echo mqtt.password_file"
 start_server "$WORK/config.json"
 [ "$(sub script/head/availability)" = "online" ] || fail "no retained online from the server: $(cat "$WORK/server.err")"
-status=$(sub script/head/status)
-python3 -c 'import json,sys; s=json.loads(sys.argv[1]); assert s["health"]["state"] in ("ok","degraded") and "servos" in s' "$status" \
+# The first status can go out before the loop has cycled (health "down": 0 Hz); within the
+# next ten (two seconds at rate_hz 5) the head is up.
+status=$(mosquitto_sub -h 127.0.0.1 -p "$BROKER_PORT" -u watcher -P watcher-pw -t script/head/status -C 10 -W 20 2>/dev/null || true)
+python3 -c '
+import json, sys
+docs = [json.loads(line) for line in sys.argv[1].splitlines() if line.strip()]
+assert docs and all("servos" in d for d in docs)
+assert any(d["health"]["state"] in ("ok", "degraded") for d in docs)' "$status" \
   || fail "status on script/head/status: $status"
 
 # A bad payload: ignored, and the log says why.

@@ -68,7 +68,8 @@ class LoopCycle {
   void measureDepth(const vision::StereoFaces& faces, double time_s);
   void updateTarget(const vision::StereoFaces& faces);
   void publish(const rig::StereoFrame& frame, double time_s, bool processed);
-  bool stillConfirmed(const rig::StereoFrame& frame, const vision::StereoFaces& faces);
+  bool stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
+                      const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
 
   Config config_;
@@ -90,6 +91,7 @@ class LoopCycle {
   // model passed, which the next must repeat before the head counts as at rest.
   bool still_check_ = false;
   int still_looks_ = 0;
+  double still_since_s_ = 0;  // the first held frame's exposure
   std::array<std::optional<cv::Point2d>, 2> still_reference_;
   // Where the move puts a still face in each eye, and how far it shifts it: frames exposed
   // before the horns started are still too, and must not pass for frames after the move.
