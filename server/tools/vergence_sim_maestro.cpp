@@ -1,23 +1,19 @@
 // vergence-sim-maestro: the simulated Maestro served on a pseudo-terminal, so the real termios
 // driver (or any Maestro client) can talk to it: `vergence-sim-maestro --link build/ttyVERGENCE`.
-#include <poll.h>
-#include <pty.h>
-#include <sys/stat.h>
-#include <termios.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "vergence/rig/clock.hpp"
+#include "vergence/sim/maestro_pty.hpp"
 #include "vergence/sim/simulated_maestro.hpp"
 
 namespace {
@@ -113,71 +109,14 @@ bool parse(int argc, char** argv, Options& options) {
   return true;
 }
 
-bool writeAll(int fd, const std::vector<std::uint8_t>& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return false;
-    done += static_cast<std::size_t>(n);
-  }
-  return true;
-}
-
-// An old link from a run that was killed is replaced; anything else at PATH is not ours.
-bool makeLink(const std::string& target, const std::string& link) {
-  struct stat st {};
-  if (::lstat(link.c_str(), &st) == 0) {
-    if (!S_ISLNK(st.st_mode)) {
-      std::cerr << "vergence-sim-maestro: " << link
-                << " exists and is not a symlink; not replacing it\n";
-      return false;
-    }
-    ::unlink(link.c_str());
-  }
-  if (::symlink(target.c_str(), link.c_str()) != 0) {
-    std::cerr << "vergence-sim-maestro: cannot create " << link << ": " << std::strerror(errno)
-              << "\n";
-    return false;
-  }
-  return true;
-}
-
-void serve(int master, vergence::sim::SimulatedMaestro& maestro) {
-  std::vector<std::uint8_t> buffer(256);
-  while (!g_stop) {
-    pollfd p{master, POLLIN, 0};
-    const int ready = ::poll(&p, 1, 50);
-    if (ready <= 0) continue;  // timeout, or EINTR from the stop signal
-    const ssize_t n = ::read(master, buffer.data(), buffer.size());
-    if (n <= 0) {
-      ::usleep(10000);  // no client side open right now; we hold the slave, so this is brief
-      continue;
-    }
-    const auto reply = maestro.receive(std::span(buffer.data(), static_cast<std::size_t>(n)));
-    if (!reply.empty() && !writeAll(master, reply))
-      std::cerr << "vergence-sim-maestro: reply lost\n";
-  }
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   Options options;
   if (!parse(argc, argv, options)) return 2;
 
-  termios raw{};
-  ::cfmakeraw(&raw);
-  int master = -1, slave = -1;
-  char name[256] = {};
-  if (::openpty(&master, &slave, name, &raw, nullptr) != 0) {
-    std::cerr << "vergence-sim-maestro: openpty: " << std::strerror(errno) << "\n";
-    return 1;
-  }
-  if (!makeLink(name, options.link)) return 1;
-
   struct sigaction action {};
-  action.sa_handler = onSignal;  // no SA_RESTART: poll returns and the loop sees the flag
+  action.sa_handler = onSignal;  // the wait below sees the flag within 50 ms
   ::sigaction(SIGINT, &action, nullptr);
   ::sigaction(SIGTERM, &action, nullptr);
 
@@ -193,14 +132,19 @@ int main(int argc, char** argv) {
   vergence::rig::SteadyClock clock;
   vergence::sim::SimulatedMaestro maestro(clock, std::move(channels), options.device_number);
 
+  // The pty serves on its own thread (and holds the slave open, so the master never sees a
+  // hangup between clients); this thread waits for the stop signal.
+  std::unique_ptr<vergence::sim::MaestroPty> pty;
+  try {
+    pty = std::make_unique<vergence::sim::MaestroPty>(maestro, options.link, "--link");
+  } catch (const std::exception& e) {
+    std::cerr << "vergence-sim-maestro: " << e.what() << "\n";
+    return 1;
+  }
   std::cout << "vergence-sim-maestro: " << options.channels << " channels on " << options.link
-            << " -> " << name << std::endl;
-  // The slave stays open here so the master never sees a hangup between clients.
-  serve(master, maestro);
-
-  ::unlink(options.link.c_str());
-  ::close(slave);
-  ::close(master);
+            << " -> " << pty->slaveName() << std::endl;
+  while (!g_stop) ::usleep(50000);
+  pty.reset();  // stops serving and removes the link
   std::cout << "vergence-sim-maestro: stopped, " << maestro.commandsReceived() << " commands served"
             << std::endl;
   return 0;
