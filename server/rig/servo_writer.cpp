@@ -160,10 +160,13 @@ void ServoWriter::hold() {
                   : std::string("the pulses cannot be read; sending nothing new"));
   log::warn("servo watchdog", line.str());
   if (!pulses) return;
+  {
+    // On record before the hold goes out: whoever sees the held targets finds the read-back.
+    std::lock_guard lock(mutex_);
+    readback_ = PositionReadback{last_handed_, *pulses, true, clock_.now()};
+    ++readbacks_;
+  }
   device_->setTargets(*pulses);
-  std::lock_guard lock(mutex_);
-  readback_ = PositionReadback{last_handed_, *pulses, true, clock_.now()};
-  ++readbacks_;
 }
 
 void ServoWriter::serviceOnce() {

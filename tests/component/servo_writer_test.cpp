@@ -166,6 +166,7 @@ TEST_F(ServoWriterTest, TheWatchdogHoldsThePulsesWhereTheyAreAndTheLoopRecoversI
   ASSERT_GE(commands.size(), 8u);
   for (int i = 0; i < 4; ++i) EXPECT_EQ(commands[i].command, Command::GetPosition) << i;
   EXPECT_EQ(targetsSent(commands).front(), (JointPositions{6500, 6000, 6000, 6000}));
+  ASSERT_TRUE(writer->waitIdle());
   const auto held = writer->takeReadback();
   ASSERT_TRUE(held.has_value());
   EXPECT_TRUE(held->held);
