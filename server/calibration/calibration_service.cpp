@@ -484,7 +484,7 @@ json CalibrationService::describe() const {
   d["distances"] = distinctDistances(samples_);
   d["job"] = {{"procedure", job_.procedure}, {"state", job_.state}, {"progress", job_.progress},
               {"message", job_.message}, {"started_at", job_.started_at},
-              {"finished_at", job_.finished_at}};
+              {"finished_at", job_.finished_at}, {"result", job_.result}};
   return d;
 }
 

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
+#include <utility>
 
 #include "api/api_fixture.hpp"
 
@@ -114,4 +116,85 @@ TEST(ForeignHead, ASecondServerCalibratesAHeadItKnowsOnlyThroughItsPorts) {
   EXPECT_LT(std::abs(error_after), 0.5 * std::abs(error_before));
   server.reset();
   std::filesystem::remove(config.calibration.file);
+}
+
+namespace {
+
+// The rotation procedure of a server told `told` about a head wired as `head` says, through
+// the head's pty Maestro (where channel numbers are real) and its streams; the job's faults.
+nlohmann::json rotationFaults(const std::function<void(Config&)>& miswire) {
+  Config head = apiTestConfig();
+  head.control.mode = "manual";
+  head.sim.maestro_pty = tempPath("maestro-rotation");
+  auto head_app = startApp(head);
+  if (!head_app) return "the head did not start";
+  const std::string base = "http://127.0.0.1:" + std::to_string(head_app->port());
+
+  Config config = apiTestConfig();
+  config.servos.device = head.sim.maestro_pty;
+  config.cameras.left = base + "/stream/left.mjpg";
+  config.cameras.right = base + "/stream/right.mjpg";
+  miswire(config);
+  config.control.mode = "manual";
+  config.calibration.file = tempPath("calibration-rotation.json");
+  std::filesystem::remove(config.calibration.file);
+  auto server = startApp(config);
+  if (!server) return "the server did not start";
+  const JsonReply started = request(server->port(), "POST", "/api/calibration/procedures/rotation");
+  if (started.status != 202) return started.raw;
+  nlohmann::json job;
+  for (int i = 0; i < 1200; ++i) {  // at most 60 s
+    job = request(server->port(), "GET", "/api/calibration").body["job"];
+    if (job.value("state", "") != "running") break;
+    ::usleep(50000);
+  }
+  server.reset();
+  std::filesystem::remove(config.calibration.file);
+  if (job.value("state", "") != "done") return job;
+  return job["result"]["faults"];
+}
+
+}  // namespace
+
+// The wiring faults of a first day, which only a real channel map can make: the eyes' servo
+// plugs swapped, and the neck's. In-process the simulated rig maps joints itself, so these
+// need the Maestro on its port.
+TEST(ForeignHead, RotationNamesTheEyesChannelsSwapped) {
+  const nlohmann::json faults = rotationFaults([](Config& config) {
+    std::swap(config.servos.joint(Joint::Left).channel, config.servos.joint(Joint::Right).channel);
+  });
+  ASSERT_TRUE(faults.is_array()) << faults.dump();
+  ASSERT_FALSE(faults.empty()) << faults.dump();
+  const std::string words = faults.dump();
+  std::printf("faults: %s\n", words.c_str());
+  EXPECT_NE(words.find("each other's channels"), std::string::npos) << words;
+  EXPECT_NE(words.find("servos.joints.left.channel"), std::string::npos) << words;
+  EXPECT_NE(words.find("servos.joints.right.channel"), std::string::npos) << words;
+}
+
+TEST(ForeignHead, RotationNamesPanAndTiltExchanged) {
+  const nlohmann::json faults = rotationFaults([](Config& config) {
+    std::swap(config.servos.joint(Joint::Pan).channel, config.servos.joint(Joint::Tilt).channel);
+  });
+  ASSERT_TRUE(faults.is_array()) << faults.dump();
+  ASSERT_FALSE(faults.empty()) << faults.dump();
+  const std::string words = faults.dump();
+  std::printf("faults: %s\n", words.c_str());
+  EXPECT_NE(words.find("pan and tilt are on each other's channels"), std::string::npos) << words;
+  EXPECT_NE(words.find("servos.joints.pan.channel"), std::string::npos) << words;
+  EXPECT_NE(words.find("servos.joints.tilt.channel"), std::string::npos) << words;
+}
+
+TEST(ForeignHead, RotationTellsSwappedCamerasFromSwappedChannels) {
+  // Crossed images again, but now the channels are right and the streams exchanged: the two
+  // parallel views say which (the room shows further left in the right camera's image).
+  const nlohmann::json faults = rotationFaults([](Config& config) {
+    std::swap(config.cameras.left, config.cameras.right);
+  });
+  ASSERT_TRUE(faults.is_array()) << faults.dump();
+  ASSERT_FALSE(faults.empty()) << faults.dump();
+  const std::string words = faults.dump();
+  std::printf("faults: %s\n", words.c_str());
+  EXPECT_NE(words.find("the cameras are swapped"), std::string::npos) << words;
+  EXPECT_EQ(words.find("servos.joints.left.channel"), std::string::npos) << words;
 }
