@@ -22,6 +22,7 @@
 #include "vergence/experiment/report_files.hpp"
 #include "vergence/hub/frame_hub.hpp"
 #include "vergence/loop/control_loop.hpp"
+#include "vergence/sim/error_profile.hpp"
 
 namespace {
 
@@ -250,10 +251,37 @@ void calibrate(const Config& run_config, loop::ControlLoop& loop, rig::Rig& rig,
   }
   const nlohmann::json fit = service.solve();
   if (!args.quiet) {
+    // The simulated head's truth beside the fit, for the reader only: the loop never sees it.
+    const sim::ErrorProfile truth = sim::ErrorProfile::fromConfig(config);
+    const auto trueValue = [&](const std::string& name) -> std::optional<double> {
+      for (Joint joint : kAllJoints) {
+        const int j = static_cast<int>(joint);
+        const std::string prefix = jointName(joint);
+        if (name == prefix + ".offset_deg") return truth.neutral_offset_deg[j];
+        if (name == prefix + ".scale") return 1.0 / (1.0 + truth.scale_error[j]);
+      }
+      if (name == "optical_centre_ahead_mm") return truth.trueOpticalCentreAheadMm(config.rig);
+      return std::nullopt;
+    };
+    double fitted_vergence = 0;
     for (const auto& [name, p] : fit["parameters"].items()) {
+      if (name == "left.offset_deg" || name == "right.offset_deg")
+        fitted_vergence += p["value"].get<double>();
       if (!p.value("fitted", false)) continue;
-      std::fprintf(stderr, "  %-24s %10.4f +- %.4f\n", name.c_str(), p["value"].get<double>(),
-                   p["sigma"].get<double>());
+      const auto real = trueValue(name);
+      std::fprintf(stderr, "  %-24s %10.4f +- %.4f%s\n", name.c_str(), p["value"].get<double>(),
+                   p["sigma"].get<double>(),
+                   real ? (" (simulated truth " + std::to_string(*real) + ")").c_str() : "");
+    }
+    const double true_vergence = truth.neutral_offset_deg[static_cast<int>(Joint::Left)] +
+                                 truth.neutral_offset_deg[static_cast<int>(Joint::Right)];
+    std::fprintf(stderr, "  vergence at neutral      %10.4f deg (simulated truth %.4f)\n",
+                 fitted_vergence, true_vergence);
+    // Samples straight ahead cannot tell the neck's offset from the eyes turning the same way
+    // (left in by d, right out by d): unless pan was fitted, the eyes carry it.
+    if (!fit["parameters"]["pan.offset_deg"].value("fitted", false)) {
+      std::fprintf(stderr, "  pan offset (not fitted)  %10.4f deg (simulated truth %.4f)\n", 0.0,
+                   truth.neutral_offset_deg[static_cast<int>(Joint::Pan)]);
     }
   }
   std::filesystem::remove(config.calibration.file);
