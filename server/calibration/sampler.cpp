@@ -72,9 +72,33 @@ CalibrationSample averageAtRest(loop::ControlLoop& loop, const SamplerOptions& o
   std::vector<std::array<cv::Point2d, 2>> collected, boxes;
   rig::JointPositions last_targets = targetsOf(status);
   std::uint64_t last_moves = movesOf(status);
+  rig::JointPositions last_held{};  // the targets of the run being collected
+  // The longest still run cut short so far, with the targets it was held at.
+  struct Run {
+    std::vector<std::array<cv::Point2d, 2>> centres, boxes;
+    rig::JointPositions targets{};
+  } longest;
+  const auto sampleOf = [](const std::vector<std::array<cv::Point2d, 2>>& centres,
+                           const std::vector<std::array<cv::Point2d, 2>>& box_centres,
+                           const rig::JointPositions& held) {
+    CalibrationSample sample;
+    sample.targets = held;
+    sample.frames = static_cast<int>(centres.size());
+    sample.recorded_at = utcNow();
+    for (int e = 0; e < 2; ++e) {
+      meanAndSpread(centres, e, sample.centres[e], sample.spread_px[e]);
+      meanAndSpread(box_centres, e, sample.box_centres[e], sample.box_spread_px[e]);
+    }
+    return sample;
+  };
+  const int enough_at_the_end = std::min(options.min_average_frames, options.average_frames);
   while (true) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (frames >= give_up || (loop.running() && elapsed > options.timeout_s)) {
+      if (collected.size() > longest.centres.size()) longest = {collected, boxes, last_held};
+      if (static_cast<int>(longest.centres.size()) >= enough_at_the_end) {
+        return sampleOf(longest.centres, longest.boxes, longest.targets);
+      }
       throw SampleError(504, "not converged",
                         "the head did not settle on the face within " +
                             std::to_string(static_cast<int>(options.timeout_s)) + " s" +
@@ -103,27 +127,20 @@ CalibrationSample averageAtRest(loop::ControlLoop& loop, const SamplerOptions& o
     last_targets = targets;
     last_moves = moves;
     if (!(both && (status.converged || !require_converged) && still && !status.settling)) {
+      if (collected.size() > longest.centres.size()) longest = {collected, boxes, last_held};
       stable = 0;
       collected.clear();
       boxes.clear();
       continue;
     }
     if (++stable <= options.settled_frames) continue;
+    last_held = targets;
     collected.push_back({status.faces[0]->centre, status.faces[1]->centre});
     boxes.push_back({boxCentre(*status.faces[0]), boxCentre(*status.faces[1])});
     if (progress) progress("averaging frame " + std::to_string(collected.size()) + " of " +
                            std::to_string(options.average_frames));
     if (static_cast<int>(collected.size()) < options.average_frames) continue;
-
-    CalibrationSample sample;
-    sample.targets = targets;
-    sample.frames = static_cast<int>(collected.size());
-    sample.recorded_at = utcNow();
-    for (int e = 0; e < 2; ++e) {
-      meanAndSpread(collected, e, sample.centres[e], sample.spread_px[e]);
-      meanAndSpread(boxes, e, sample.box_centres[e], sample.box_spread_px[e]);
-    }
-    return sample;
+    return sampleOf(collected, boxes, targets);
   }
 }
 

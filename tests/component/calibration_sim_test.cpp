@@ -7,10 +7,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <utility>
 
 #include "loop_test_support.hpp"
 #include "vergence/calibration/calibration_json.hpp"
 #include "vergence/calibration/calibration_service.hpp"
+#include "vergence/calibration/sampler.hpp"
 #include "vergence/experiment/fixation.hpp"
 
 namespace vergence::calibration {
@@ -55,8 +57,8 @@ TEST(CalibrationOnTheSimulatedHead, ThreeKnownDistancesCutTheDepthErrorTenfold) 
   std::printf("fit: %s\n", fit["parameters"].dump().c_str());
   for (const auto& r : fit["residuals"]) EXPECT_LT(std::abs(r["depth_mm"].get<double>()), 5.0);
 
-  // Measured: 0.4, -5.3, -15.8 mm (0.1 %, 0.8 %, 1.3 %): short of the figures, see
-  // its note; what is asserted is that the fit is the head's (a tenth of the error or better).
+  // Measured: 0.37, 0.23, -1.88 mm (0.12 %, 0.03 %, 0.16 %; with 8 frames a sample it was
+  // 0.4, -5.3, -15.8 mm). Asserted: a tenth of the error or better, and the 0.5 %.
   const double after_near = depthErrorAt(sim, 300);
   const double after_middle = depthErrorAt(sim, 700);
   const double after_far = depthErrorAt(sim, 1200);
@@ -64,8 +66,36 @@ TEST(CalibrationOnTheSimulatedHead, ThreeKnownDistancesCutTheDepthErrorTenfold) 
               after_middle, after_far);
   EXPECT_LT(std::abs(after_near), 0.1 * std::abs(before_near));
   EXPECT_LT(std::abs(after_far), 0.1 * std::abs(before_far));
-  EXPECT_LT(std::abs(after_middle), 0.02 * 700);
+  for (const auto& [error, distance] : {std::pair{after_near, 300.0}, std::pair{after_middle, 700.0},
+                                        std::pair{after_far, 1200.0}}) {
+    EXPECT_LT(std::abs(error), 0.005 * distance) << distance;
+  }
   std::filesystem::remove(config.calibration.file);
+}
+
+TEST(CalibrationOnTheSimulatedHead, AHeadThatNeverHoldsStillLongEnoughGivesItsLongestStillRun) {
+  // More frames asked for than the timeout leaves: the sample is the still run it got (the
+  // fixation's first frames are not still), not a 504.
+  const Config config = seedLikeConfig(3);
+  loop::testing::SimLoop sim(config);
+  sim.rig->placeTarget({0, 0, 450});
+  SamplerOptions options;
+  options.timeout_s = 3.0;           // 90 frames at 30 fps
+  options.average_frames = 100000;
+  const CalibrationSample s = takeSample(sim.loop, {0, 0, 450}, true, options, {});
+  EXPECT_GE(s.frames, options.min_average_frames);
+  EXPECT_LT(s.frames, 90);
+  const loop::LoopStatus now = sim.loop.status();  // held where the run was
+  for (int j = 0; j < 4; ++j) EXPECT_EQ(s.targets[j], now.servos[j].position_qus) << j;
+  // And with fewer still frames than the least it takes, the contract's 504.
+  options.timeout_s = 0.2;  // 6 frames
+  options.min_average_frames = 8;
+  try {
+    takeSample(sim.loop, {0, 0, 450}, true, options, {});
+    ADD_FAILURE() << "a sample from fewer frames than min_average_frames";
+  } catch (const SampleError& e) {
+    EXPECT_EQ(e.status(), 504);
+  }
 }
 
 TEST(CalibrationOnTheSimulatedHead, TheFileIsLoadedAtStartAndRefusedForAnotherBaseline) {

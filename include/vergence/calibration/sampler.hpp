@@ -32,7 +32,14 @@ struct SamplerOptions {
   double timeout_s = 20.0;   // the contract's limit for converging
   double no_face_s = 3.0;    // no face in either eye this long: nothing to calibrate on
   int settled_frames = 2;    // converged frames with unchanged servos before averaging starts
-  int average_frames = 8;    // frames averaged into the sample
+  // Frames averaged into the sample. A sample is a depth measurement at the pixel level: at
+  // 250 mm and 150 cm, 0.1 px of disparity is 5 mm. On the seed-like simulated head 8 frames
+  // left the vergence 0.04 deg off, 24 frames 0.024 deg, 48 frames 0.002 deg (eq. 5.1 of the
+  // 250 mm geometric protocol 0.289, 0.201, 0.051 cm).
+  int average_frames = 48;
+  // A head that never holds still that long (a twitching loop, a slow camera) still gives a
+  // sample at the timeout: its longest still run, when it has at least this many frames.
+  int min_average_frames = 8;
   // After the fixation, the head turned this far either way with the eyes on the same spot:
   // the eyes then point asymmetrically at the same distance, which tells their scales apart
   // from the vergence alone (0: none).
