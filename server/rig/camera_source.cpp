@@ -1,10 +1,22 @@
 // Which reader a real camera source gets.
 #include "vergence/rig/camera_source.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include "vergence/rig/mjpeg_http_camera.hpp"
 #include "vergence/rig/opencv_camera.hpp"
 
 namespace vergence::rig {
+
+SourceKind classifySource(const std::string& source) {
+  if (!source.empty() && std::all_of(source.begin(), source.end(), [](unsigned char c) { return std::isdigit(c); })) {
+    return SourceKind::DeviceIndex;
+  }
+  if (source.rfind("/dev/", 0) == 0) return SourceKind::DevicePath;
+  if (source.find("://") != std::string::npos) return SourceKind::Url;
+  return SourceKind::File;
+}
 
 std::unique_ptr<CameraSource> makeCameraSource(const CameraRequest& request, const Clock& clock,
                                                BackoffPolicy backoff) {

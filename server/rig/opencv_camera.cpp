@@ -2,7 +2,6 @@
 #include "vergence/rig/opencv_camera.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <filesystem>
 
 #include <opencv2/imgproc.hpp>
@@ -13,15 +12,6 @@ namespace {
 // OpenCV's reader hides whatever stamp the source had (a driver's, an X-Timestamp).
 constexpr const char* kArrivalDetail = "arrival: OpenCV gives no exposure stamp";
 }  // namespace
-
-SourceKind classifySource(const std::string& source) {
-  if (!source.empty() && std::all_of(source.begin(), source.end(), [](unsigned char c) { return std::isdigit(c); })) {
-    return SourceKind::DeviceIndex;
-  }
-  if (source.rfind("/dev/", 0) == 0) return SourceKind::DevicePath;
-  if (source.find("://") != std::string::npos) return SourceKind::Url;
-  return SourceKind::File;
-}
 
 OpenCvCamera::OpenCvCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff)
     : request_(std::move(request)),

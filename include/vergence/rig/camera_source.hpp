@@ -21,6 +21,11 @@ struct CameraRequest {
   std::optional<double> latency_s;  // configured; nullopt: unknown
 };
 
+// What a source string names: "0" a device index, "/dev/..." a device path, "scheme://..." a
+// URL, anything else a file.
+enum class SourceKind { DeviceIndex, DevicePath, Url, File };
+SourceKind classifySource(const std::string& source);
+
 struct BackoffPolicy {
   double initial_s = 0.25;
   double max_s = 5.0;

@@ -20,10 +20,6 @@
 
 namespace vergence::rig {
 
-enum class SourceKind { DeviceIndex, DevicePath, Url, File };
-
-SourceKind classifySource(const std::string& source);
-
 class OpenCvCamera final : public CameraSource {
  public:
   OpenCvCamera(CameraRequest request, const Clock& clock, BackoffPolicy backoff = {});
