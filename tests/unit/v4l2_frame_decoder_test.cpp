@@ -115,3 +115,28 @@ TEST(V4l2FrameDecoder, AJpegFromTheProjectsEncoderDecodesAndATruncatedOneIsRefus
   // And the next good frame still decodes.
   EXPECT_EQ(decoder.decode(format, whole.data(), whole.size()).size(), cv::Size(128, 96));
 }
+
+TEST(V4l2FrameDecoder, AJpegWithoutItsHuffmanTablesIsToldApart) {
+  const cv::Mat picture(48, 64, CV_8UC3, cv::Scalar(90, 120, 150));
+  const vergence::hub::JpegBytes jpeg = vergence::hub::JpegEncoder().encode(picture, 90);
+  EXPECT_TRUE(jpegHasHuffmanTables(jpeg.data(), jpeg.size()));
+  // The same JPEG with its DHT segments cut out, as a UVC camera sends MJPEG.
+  std::vector<std::uint8_t> bare(jpeg.begin(), jpeg.begin() + 2);
+  std::size_t at = 2;
+  while (at + 4 <= jpeg.size() && jpeg[at + 1] != 0xDA) {
+    const std::size_t length = static_cast<std::size_t>(jpeg[at + 2]) << 8 | jpeg[at + 3];
+    if (jpeg[at + 1] != 0xC4)
+      bare.insert(bare.end(), jpeg.begin() + at, jpeg.begin() + at + 2 + length);
+    at += 2 + length;
+  }
+  ASSERT_LT(at, jpeg.size());
+  bare.insert(bare.end(), jpeg.begin() + at, jpeg.end());
+  ASSERT_LT(bare.size(), jpeg.size());
+  EXPECT_FALSE(jpegHasHuffmanTables(bare.data(), bare.size()));
+  // libjpeg-turbo still decodes it with the standard tables, as it does a camera's.
+  V4l2FrameDecoder decoder;
+  const GrantedFormat format{kFourccMjpeg, 64, 48, 0, 0};
+  EXPECT_EQ(decoder.decode(format, bare.data(), bare.size()).size(), cv::Size(64, 48));
+  EXPECT_FALSE(jpegHasHuffmanTables(jpeg.data(), 3));
+  EXPECT_FALSE(jpegHasHuffmanTables(nullptr, 0));
+}

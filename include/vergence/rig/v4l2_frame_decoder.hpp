@@ -19,6 +19,11 @@ class FrameDecodeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// True when a JPEG carries its own Huffman tables (a DHT segment before the scan). UVC cameras'
+// MJPEG often leaves them out (the standard tables are implied); decoders cope, but a browser
+// shown the bytes as they came does not, so such a frame is not passed on as its own JPEG.
+bool jpegHasHuffmanTables(const std::uint8_t* data, std::size_t size);
+
 class V4l2FrameDecoder {
  public:
   // The image in `bytes_used` bytes at `data`, a frame of `format` (grantedFormatProblem has
