@@ -6,6 +6,7 @@
 
 #include "vergence/rig/mjpeg_http_camera.hpp"
 #include "vergence/rig/opencv_camera.hpp"
+#include "vergence/rig/v4l2_camera.hpp"
 
 namespace vergence::rig {
 
@@ -20,8 +21,12 @@ SourceKind classifySource(const std::string& source) {
 
 std::unique_ptr<CameraSource> makeCameraSource(const CameraRequest& request, const Clock& clock,
                                                BackoffPolicy backoff) {
-  // http:// MJPEG is read part by part to keep each part's X-Timestamp; OpenCV's FFmpeg reader
-  // would hide it and buffer frames. Everything else (devices, rtsp, https, files) is OpenCV's.
+  // A device is read through V4L2 itself to keep the driver's buffer stamps, which OpenCV's
+  // reader hides. http:// MJPEG is read part by part to keep each part's X-Timestamp; OpenCV's
+  // FFmpeg reader would hide it and buffer frames. The rest (rtsp, https, files) is OpenCV's.
+  const SourceKind kind = classifySource(request.source);
+  if (kind == SourceKind::DeviceIndex || kind == SourceKind::DevicePath)
+    return std::make_unique<V4L2Camera>(request, clock, backoff);
   if (parseHttpUrl(request.source))
     return std::make_unique<MjpegHttpCamera>(request, clock, backoff);
   return std::make_unique<OpenCvCamera>(request, clock, backoff);

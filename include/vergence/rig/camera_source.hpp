@@ -1,6 +1,7 @@
 // One camera of the pair as the stereo pairing sees it: a reader on its own thread that keeps
-// only the newest frame, reports its state and is told the camera's latency. OpenCV reads
-// devices, rtsp:// and files; MJPEG over http:// is read part by part, its stamps kept.
+// only the newest frame, reports its state and is told the camera's latency. V4L2 devices are
+// read directly, the driver's stamps kept; MJPEG over http:// part by part, its stamps kept;
+// OpenCV reads rtsp://, https:// and files.
 #pragma once
 
 #include <cstdint>
@@ -41,7 +42,8 @@ class CameraSource {
   virtual void setLatencyS(std::optional<double> latency_s) = 0;
 };
 
-// The reader for `request.source`: MjpegHttpCamera for http:// URLs, OpenCvCamera otherwise.
+// The reader for `request.source`: V4L2Camera for a device index ("0") or path ("/dev/..."),
+// MjpegHttpCamera for http:// URLs, OpenCvCamera otherwise.
 std::unique_ptr<CameraSource> makeCameraSource(const CameraRequest& request, const Clock& clock,
                                                BackoffPolicy backoff = {});
 

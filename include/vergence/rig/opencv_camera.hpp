@@ -1,5 +1,5 @@
-// One real camera through OpenCV: a V4L2 device (index or path), a stream URL (rtsp://,
-// https://) or a video file (looped). Read on its own thread that keeps only the newest
+// One real camera through OpenCV: a stream URL (rtsp://, https://) or a video file (looped);
+// a V4L2 device too when asked directly (makeCameraSource gives devices to V4L2Camera). Read on its own thread that keeps only the newest
 // frame, so a slow consumer never builds up latency; a source that fails is reported and
 // reopened with backoff.
 #pragma once
