@@ -200,17 +200,43 @@ json CalibrationService::timing() {
   const rig::StereoCameraStatus cameras = rig_.cameras().status();
   const std::array<double, 2> applied{cameras.left.latency_s.value_or(0.0),
                                       cameras.right.latency_s.value_or(0.0)};
+  TimingOptions options;
+  options.pulse_up_sign = {config_.servos.joint(Joint::Left).direction,
+                           config_.servos.joint(Joint::Right).direction};
   const std::array<EyeTiming, 2> timing =
-      measureTiming(tap, applied, {}, [this](double fraction, const std::string& what) {
+      measureTiming(tap, applied, options, [this](double fraction, const std::string& what) {
         std::lock_guard lock(mutex_);
         job_.progress = fraction;
         job_.message = what;
       });
-  // Reported, not applied: on the simulated head with a known true latency of 120 ms it measured
-  // 78 ms for one eye and 145 ms for the other (issue 9's note), so a wrong value would be
-  // trusted as "measured" with a small uncertainty. Set cameras.latency_ms from it by hand.
   json j = toJson(timing);
-  j["applied"] = false;
+  // Applied where the trials agree. A camera's latency is what the loop subtracts from a
+  // frame's stamp to know when it was exposed, and too small a value is the dangerous side (a
+  // frame taken while the servos still moved would pass for one taken after): unless the
+  // trials pin it to within kTightS, the upper end of what they allow is applied.
+  constexpr double kTightS = 0.010;
+  bool any = false;
+  {
+    std::lock_guard lock(mutex_);
+    for (int eye = 0; eye < 2; ++eye) {
+      const EyeTiming& t = timing[eye];
+      json& out = j[eye == 0 ? "left" : "right"];
+      const int seen = static_cast<int>(t.trials.size());
+      if (!t.latency_s || seen < (options.trials + 1) / 2) {
+        out["applied_ms"] = nullptr;
+        out["why_not"] = "only " + std::to_string(seen) + " of " + std::to_string(options.trials) +
+                         " trials saw the step";
+        continue;
+      }
+      const double latency =
+          t.uncertainty_s <= kTightS ? *t.latency_s : *t.latency_s + t.uncertainty_s;
+      calibration_.latency_s[eye] = latency;
+      out["applied_ms"] = 1000 * latency;
+      any = true;
+    }
+    if (any) applyLocked();
+  }
+  j["applied"] = any;
   return j;
 }
 

@@ -25,9 +25,20 @@ std::shared_ptr<const hub::HubFrame> nextFrame(FrameTap& tap) {
   return frame;
 }
 
-// Frames until the eye's image is still (three in a row within 0.3 px); the last one.
-std::shared_ptr<const hub::HubFrame> still(FrameTap& tap, int eye, int budget) {
+double arrivalOf(const hub::HubFrame& frame, int eye) {
+  return eye == 0 ? frame.frame().left.arrival_s : frame.frame().right.arrival_s;
+}
+
+// After a command, frames until the eye's image is still (three in a row within 0.3 px); the
+// last one. Frames that arrive within `blind_s` of the first are skipped: a late camera still
+// shows the view from before the command, as still as can be, and a reference taken there
+// would see the command's own move as the step's (the measured latency a frame or more short).
+std::shared_ptr<const hub::HubFrame> still(FrameTap& tap, int eye, int budget, double blind_s) {
   auto frame = nextFrame(tap);
+  const double first_arrival = arrivalOf(*frame, eye);
+  for (int i = 0; i < budget && arrivalOf(*frame, eye) < first_arrival + blind_s; ++i) {
+    frame = nextFrame(tap);
+  }
   cv::Mat last = eyeGrey(*frame, eye);
   for (int i = 0, calm = 0; i < budget && calm < 3; ++i) {
     frame = nextFrame(tap);
@@ -79,10 +90,10 @@ std::array<EyeTiming, 2> measureTiming(FrameTap& tap, const std::array<double, 2
           progress((eye * options.trials + trial) / (2.0 * options.trials),
                    std::string("stepping the ") + (eye == 0 ? "left" : "right") + " eye");
         }
-        // Every trial a single step up from neutral: a step down is two commands (the eyes
-        // arrive from below), and the first of them would start the move unseen.
+        // Every trial a single step up in pulse from neutral: a step down is two commands (the
+        // eyes arrive from below), and the first of them would start the move unseen.
         loop.recenter();
-        auto before = still(tap, eye, budget);
+        auto before = still(tap, eye, budget, options.wait_s);
         const cv::Mat reference = eyeGrey(*before, eye);
         // A different phase of the frame clock each time (real time only: a stepped loop's
         // frames come at exact multiples of the period anyway).
@@ -91,7 +102,7 @@ std::array<EyeTiming, 2> measureTiming(FrameTap& tap, const std::array<double, 2
               std::uniform_real_distribution<double>(0, period)(rng)));
         }
         const std::uint64_t commands_before = loop.status().servos[static_cast<int>(joint)].moves;
-        loop.jog(joint, options.step_deg);
+        loop.jog(joint, options.step_deg * options.pulse_up_sign[eye]);
         // Frames from the step on: the last one that still shows the old view, the first new one.
         double last_unmoved = stampOf(*before, eye);
         std::optional<double> first_moved;
@@ -107,7 +118,8 @@ std::array<EyeTiming, 2> measureTiming(FrameTap& tap, const std::array<double, 2
         }
         // When the loop sent the step (the status says once it has; before the move showed).
         const loop::LoopStatus sent = loop.status();
-        if (!first_moved || sent.servos[static_cast<int>(joint)].moves <= commands_before) continue;
+        // One command exactly: a step sent in two is timed from its second (see pulse_up_sign).
+        if (!first_moved || sent.servos[static_cast<int>(joint)].moves != commands_before + 1) continue;
         const double start_s = sent.last_command_s + options.dead_time_s;
         // The moved frame really was exposed after start_s and the one before it before: the
         // stamps are late by more than last_unmoved - start_s and by at most first - start_s.

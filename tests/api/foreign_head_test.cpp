@@ -198,3 +198,61 @@ TEST(ForeignHead, RotationTellsSwappedCamerasFromSwappedChannels) {
   EXPECT_NE(words.find("the cameras are swapped"), std::string::npos) << words;
   EXPECT_EQ(words.find("servos.joints.left.channel"), std::string::npos) << words;
 }
+
+TEST(ForeignHead, TimingMeasuresALatencyNobodyToldTheServerAndTheLoopStillConverges) {
+  // 200 ms from exposure to delivery on the head, arrival stamps: what the server sees of it
+  // is that plus the stream's encoding and transfer, which the timing step measures too.
+  Config head = apiTestConfig();
+  head.control.mode = "manual";
+  head.sim.latency_ms = 200;
+  head.sim.stamp_exposure = false;
+  head.sim.maestro_pty = tempPath("maestro-timing");
+  auto head_app = startApp(head);
+  ASSERT_TRUE(head_app);
+  const std::string base = "http://127.0.0.1:" + std::to_string(head_app->port());
+
+  Config config = apiTestConfig();
+  config.servos.device = head.sim.maestro_pty;
+  config.cameras.left = base + "/stream/left.mjpg";
+  config.cameras.right = base + "/stream/right.mjpg";
+  config.control.mode = "geometric";
+  config.calibration.file = tempPath("calibration-timing.json");
+  std::filesystem::remove(config.calibration.file);
+  auto server = startApp(config);
+  ASSERT_TRUE(server);
+  const int port = server->port();
+  const JsonReply started = request(port, "POST", "/api/calibration/procedures/timing");
+  ASSERT_EQ(started.status, 202) << started.raw;
+  nlohmann::json job;
+  for (int i = 0; i < 1800; ++i) {  // at most 90 s
+    job = request(port, "GET", "/api/calibration").body["job"];
+    if (job.value("state", "") != "running") break;
+    ::usleep(50000);
+  }
+  ASSERT_EQ(job.value("state", ""), "done") << job.dump();
+  std::printf("timing over the ports: %s\n", job["result"].dump().c_str());
+  const double period_ms = 1000.0 / config.cameras.fps;
+  // The status is the loop's last published one: wait for one published after the job.
+  const std::uint64_t done_at = request(port, "GET", "/api/status").body.value("frame", 0ull);
+  nlohmann::json status;
+  for (int i = 0; i < 200; ++i) {
+    status = request(port, "GET", "/api/status").body;
+    if (status.value("frame", 0ull) > done_at + 2) break;
+    ::usleep(50000);
+  }
+  for (const char* eye : {"left", "right"}) {
+    const nlohmann::json& r = job["result"][eye];
+    ASSERT_TRUE(r["applied_ms"].is_number()) << r.dump();
+    // Never below the head's own 200 ms; the stream adds its part, at most a frame or two.
+    EXPECT_GE(r["applied_ms"].get<double>(), 200.0 - period_ms) << eye;
+    EXPECT_LE(r["applied_ms"].get<double>(), 200.0 + 3 * period_ms) << eye;
+    EXPECT_EQ(status["cameras"][eye]["latency_origin"], "measured") << status["cameras"].dump();
+    EXPECT_NEAR(status["cameras"][eye]["latency_ms"].get<double>(), r["applied_ms"].get<double>(), 1e-6);
+  }
+  // With the latency known the loop fixates as before, and the reading is sane.
+  const auto reading = converge(head_app->port(), port, 600);
+  ASSERT_TRUE(reading) << request(port, "GET", "/api/status").raw;
+  EXPECT_NEAR(reading->depth_mm, reading->true_mm, 0.05 * reading->true_mm);
+  server.reset();
+  std::filesystem::remove(config.calibration.file);
+}

@@ -64,19 +64,38 @@ TEST(CalibrationProcedures, RotationNamesAnEyeWiredTheWrongWayRound) {
   EXPECT_NE(words.find("direction"), std::string::npos) << words;
 }
 
-TEST(CalibrationProcedures, TimingMeasuresEachEyeAndLeavesTheCameraAsConfigured) {
-  // What it measures is reported, not applied (its accuracy is not there yet: issue 9's note).
+TEST(CalibrationProcedures, TimingMeasuresEachEyesLatencyToWithinAFrameAndAppliesIt) {
   Config truth = procedureConfig("timing");
   truth.sim.latency_ms = 120;
   truth.sim.stamp_exposure = false;  // arrival stamps: a camera that gives no time of its own
   SplitHead head(truth, truth);      // cameras.latency_ms stays unknown
+  ASSERT_FALSE(head.rig->cameras().status().left.latency_s.has_value());
   const nlohmann::json job = run(head.service, "timing");
   ASSERT_EQ(job["state"], "done") << job.dump();
-  for (const char* eye : {"left", "right"}) {
-    EXPECT_EQ(job["result"][eye]["trials"].size(), 6u) << job["result"].dump();
-    EXPECT_TRUE(job["result"][eye]["latency_ms"].is_number()) << job["result"].dump();
+  std::printf("timing: %s\n", job["result"].dump().c_str());
+  // Stepped, a frame arrives at the first step at or after exposure + 120 ms: 133.3 ms late.
+  const double period_ms = 1000.0 / truth.cameras.fps;
+  const double true_ms = std::ceil(120.0 / period_ms - 1e-9) * period_ms;
+  EXPECT_EQ(job["result"]["applied"], true);
+  const rig::StereoCameraStatus cameras = head.rig->cameras().status();
+  for (int e = 0; e < 2; ++e) {
+    const char* eye = e == 0 ? "left" : "right";
+    const nlohmann::json& r = job["result"][eye];
+    EXPECT_EQ(r["trials"].size(), 6u) << r.dump();
+    ASSERT_TRUE(r["latency_ms"].is_number()) << r.dump();
+    EXPECT_NEAR(r["latency_ms"].get<double>(), true_ms, period_ms) << eye;
+    ASSERT_TRUE(r["applied_ms"].is_number()) << r.dump();
+    // Applied on the safe side: never less than the truth, at most a frame more.
+    EXPECT_GE(r["applied_ms"].get<double>(), true_ms - 1.0) << eye;
+    EXPECT_LE(r["applied_ms"].get<double>(), true_ms + period_ms) << eye;
+    const rig::CameraState& state = e == 0 ? cameras.left : cameras.right;
+    ASSERT_TRUE(state.latency_s.has_value()) << eye;
+    EXPECT_NEAR(*state.latency_s * 1000, r["applied_ms"].get<double>(), 1e-6) << eye;
+    EXPECT_EQ(state.latency_origin, rig::LatencyOrigin::Measured) << eye;
   }
-  EXPECT_EQ(job["result"]["applied"], false);
+  // Saved with the calibration, and forgotten with it.
+  EXPECT_TRUE(head.service.current().latency_s[0].has_value());
+  head.service.clear();
   EXPECT_FALSE(head.rig->cameras().status().left.latency_s.has_value());
 }
 

@@ -34,6 +34,10 @@ struct TimingOptions {
   double dead_time_s = 0.005; // the Maestro's next 10 ms update, on average, and the servo's start
   double motion_px = 1.0;     // a frame this far from the one before the step has moved
   double wait_s = 1.0;        // for the move to show at all
+  // Each eye's step in the direction its pulse rises (the joint's `direction`): the planner
+  // takes an eye to a lower pulse in two commands (it arrives from below), and the step would
+  // then be timed from the second of them.
+  std::array<int, 2> pulse_up_sign{1, 1};
 };
 
 // The intersection of a camera's trial bounds (or, when noise makes them disagree, the
