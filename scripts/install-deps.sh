@@ -14,11 +14,13 @@ build_packages=(
   libgtest-dev libgmock-dev
 )
 # What the tests drive the server with: stream readers, a pty peer, the browser, an MQTT
-# broker and its command-line clients, Prometheus's own metrics parser (promtool).
+# broker and its command-line clients, Prometheus's own metrics parser (promtool), and clang with
+# its libFuzzer and sanitizer runtimes for the fuzz targets (scripts/fuzz.sh).
 test_packages=(
   ffmpeg socat curl python3 python3-yaml
   chromium fonts-dejavu-core systemd
   mosquitto mosquitto-clients prometheus
+  clang-14 libclang-rt-14-dev
 )
 
 # `make test-image` only: an engine that needs no daemon (podman builds with chroot isolation),
