@@ -14,6 +14,7 @@ option(VERGENCE_WERROR "Treat warnings as errors (CI)" OFF)
 option(VERGENCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VERGENCE_BUILD_TESTS "Build the tests" ON)
 option(VERGENCE_BUILD_BENCH "Build the benchmarks" ON)
+option(VERGENCE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # A compiler cache when the machine has one (developers' machines; CI builds without).
