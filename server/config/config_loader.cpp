@@ -39,6 +39,12 @@ const std::regex kOriginPattern(R"(^([A-Za-z][A-Za-z0-9+.-]*://)?(\[[0-9A-Fa-f:.
 // A host name or address; a port after it is allowed and ignored (a Host is matched by name).
 const std::regex kHostNamePattern(R"(^(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9_-]+(\.[A-Za-z0-9_-]+)*\.?)(:[0-9]{1,5})?$)");
 
+// Longer than any host[:port] or origin can be (a DNS name is at most 253 bytes). Checked before
+// the pattern: libstdc++'s std::regex recurses once per character or so, and a name of some tens
+// of kilobytes in the file overflowed the stack (a segfault at start or in --check-config instead
+// of a refusal; found with tests/fuzz/fuzz_config, its corpus keeps the input).
+constexpr std::size_t kMaxNameBytes = 300;
+
 std::vector<std::string> readStrings(JsonReader& r, const std::string& key, const std::regex& pattern,
                                      const std::string& what) {
   std::vector<std::string> out;
@@ -46,6 +52,10 @@ std::vector<std::string> readStrings(JsonReader& r, const std::string& key, cons
   if (list == nullptr) return out;
   for (std::size_t i = 0; i < list->size(); ++i) {
     const json& item = (*list)[i];
+    if (item.is_string() && item.get<std::string>().size() > kMaxNameBytes) {
+      r.fail(key, "element " + std::to_string(i) + " is over " + std::to_string(kMaxNameBytes) + " bytes, longer than " +
+                      what + " can be");
+    }
     if (!item.is_string() || !std::regex_match(item.get<std::string>(), pattern)) {
       r.fail(key, "element " + std::to_string(i) + " (" + config_detail::show(item) + ") is not " + what);
     }

@@ -177,3 +177,18 @@ TEST(Config, AccessKeysAreRefusedByNameNeverQuotingTheToken) {
   EXPECT_EQ(refusal(json::parse(R"({"http": {"cors_origins": [3]}})")).rfind("http.cors_origins: ", 0), 0u);
   EXPECT_EQ(refusal(json::parse(R"({"http": {"rate_limit_per_s": -1}})")).rfind("http.rate_limit_per_s: ", 0), 0u);
 }
+
+// A name as long as DNS allows loads; one of tens of kilobytes is refused by its length, before
+// the pattern (whose recursion overflowed the stack on it: tests/fuzz/corpus/config).
+TEST(Config, OverlongHostNamesAreRefusedNotMatched) {
+  std::string longest_name;
+  while (longest_name.size() + 4 <= 253) longest_name += "abc.";
+  longest_name += "x";
+  const Config c = configFromJson(json{{"http", {{"allowed_hosts", {longest_name}}}}});
+  EXPECT_EQ(c.http.allowed_hosts, std::vector<std::string>{longest_name});
+  std::string huge;
+  for (int i = 0; i < 20000; ++i) huge += "a.";
+  huge += "b";
+  EXPECT_EQ(refusal(json{{"http", {{"allowed_hosts", {huge}}}}}).rfind("http.allowed_hosts: element 0 is over", 0), 0u);
+  EXPECT_EQ(refusal(json{{"http", {{"cors_origins", {"http://" + huge}}}}}).rfind("http.cors_origins: ", 0), 0u);
+}
