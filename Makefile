@@ -4,11 +4,13 @@
 # the targets: each one documented by the `##` comment on its line.
 BUILD ?= build
 ASAN_BUILD ?= build-asan
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 300
 JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
 CMAKE_FLAGS ?=
 
-.PHONY: help deps build run test test-sanitize bench experiment image test-image clean
+.PHONY: help deps build run test test-sanitize fuzz bench experiment image test-image clean
 
 help: ## list the targets
 	@echo "usage: make TARGET [BUILD=build] [CONFIG=config/default.json] [JOBS=N]"
@@ -29,10 +31,11 @@ build: deps ## build everything: server, tools, tests, benchmarks
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
-test: deps ## build with warnings as errors, run every test, then the sanitizer run
+test: deps ## build with warnings as errors, run every test, a short fuzz run, then the sanitizer run
 	cmake -S . -B $(BUILD) -DVERGENCE_WERROR=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	FUZZ_BUILD=$(abspath $(FUZZ_BUILD)) JOBS=$(JOBS) bash scripts/fuzz.sh 10
 	$(MAKE) test-sanitize
 
 # The pure unit tests once more under AddressSanitizer and UndefinedBehaviorSanitizer.
@@ -40,6 +43,11 @@ test-sanitize: ## the unit tests under AddressSanitizer and UBSan
 	cmake -S . -B $(ASAN_BUILD) -DVERGENCE_WERROR=ON -DVERGENCE_SANITIZE=ON -DVERGENCE_BUILD_BENCH=OFF -DCMAKE_BUILD_TYPE=Debug
 	cmake --build $(ASAN_BUILD) -j $(JOBS) --target unit_tests
 	cd $(ASAN_BUILD) && ctest --output-on-failure -L unit -j $(JOBS)
+
+# Each libFuzzer target of tests/fuzz (clang-14) for FUZZ_SECONDS on its corpus; a crash's input
+# is kept in FUZZ_BUILD/crashes/<target>/ (`make test` runs the same for 10 s each).
+fuzz: deps ## every fuzz target for FUZZ_SECONDS (300) seconds, clang's libFuzzer and sanitizers
+	FUZZ_BUILD=$(abspath $(FUZZ_BUILD)) JOBS=$(JOBS) bash scripts/fuzz.sh $(FUZZ_SECONDS)
 
 bench: build ## every benchmark once, results in BUILD/bench-results/
 	bash scripts/run-benchmarks.sh $(BUILD)
@@ -66,4 +74,4 @@ test-image: ## build the image with podman and run its server from the image's r
 	python3 tests/deploy/run.py test_image $(abspath $(BUILD))
 
 clean: ## remove the build folders
-	rm -rf $(BUILD) $(ASAN_BUILD)
+	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)
