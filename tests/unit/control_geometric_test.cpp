@@ -2,7 +2,10 @@
 // vergence, triggers behave, the neck's limits are respected.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "control_test_support.hpp"
+#include "vergence/control/controller.hpp"
 #include "vergence/control/geometric_controller.hpp"
 #include "vergence/control/move_planner.hpp"
 #include "vergence/geometry/joint_mapping.hpp"
@@ -65,6 +68,29 @@ TEST(GeometricController, HoldsWhenBothEyesAreWithinTolerance) {
   const auto a = c.head.lookAt(p);
   ASSERT_TRUE(a);
   EXPECT_FALSE(controller.update(observe(c, *a, p), {*a, 0, std::nullopt}));
+}
+
+TEST(GeometricController, AVerticalDisparityNoJointCanRemoveStillCountsAsOnTarget) {
+  // The eyes see the face 4 px apart vertically (their mounts, their principal points): the
+  // tilt centres the pair's mean, no joint does more, and that must be on target, or the head
+  // never converges (seed-like heads did so until every calibration sample's 20 s ran out).
+  const ControlContext c = defaultContext();
+  const cv::Vec3d p(0, 0, 700);
+  const auto a = c.head.lookAt(p);
+  ASSERT_TRUE(a);
+  vision::StereoFaces faces = observe(c, *a, p);
+  ASSERT_TRUE(faces.both());
+  faces.eyes[0]->centre.y -= 2.0;
+  faces.eyes[1]->centre.y += 2.0;
+  faces.eyes[1]->centre.x += 0.8;
+  EXPECT_NEAR(worstOffsetPx(faces, c.cameras), std::hypot(0.8, 0.0), 1e-9);
+  EXPECT_TRUE(facesOnTarget(faces, c.cameras, c.control.converge_tolerance_px));
+  GeometricController controller(c);
+  EXPECT_FALSE(controller.update(faces, {*a, 0, std::nullopt}));
+  // The mean off by as much is off target: the tilt can fix that.
+  faces.eyes[0]->centre.y += 4.0;
+  EXPECT_NEAR(worstOffsetPx(faces, c.cameras), std::hypot(0.8, 2.0), 1e-9);
+  EXPECT_FALSE(facesOnTarget(faces, c.cameras, c.control.converge_tolerance_px));
 }
 
 TEST(GeometricController, OnCommandFixatesOncePerRequest) {

@@ -48,10 +48,12 @@ class Controller {
   virtual void setContext(const ControlContext& context) = 0;
 };
 
-// Both eyes see the face within the tolerance of their principal points.
+// Both eyes see the face within the tolerance of their principal points, as far as the joints
+// can bring them: horizontally per eye, vertically the pair's mean (see worstOffsetPx).
 bool facesOnTarget(const vision::StereoFaces& faces,
                    const std::array<geometry::CameraModel, 2>& cameras, double tolerance_px);
-// The largest distance of either eye's face centre from its principal point (inf without both).
+// The larger of the eyes' offsets from their principal points, each eye's horizontal offset
+// taken with the pair's mean vertical one (inf without both faces).
 double worstOffsetPx(const vision::StereoFaces& faces,
                      const std::array<geometry::CameraModel, 2>& cameras);
 
