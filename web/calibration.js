@@ -87,10 +87,15 @@ function procedureSummary(name, r) {
     return r.faults && r.faults.length ? `faults: ${r.faults.join('; ')}` : 'no wiring fault found';
   }
   if (name === 'timing') {
+    // Measured (middle of what the trials allow, +- half their spread) and what was applied
+    // (the safe side: the upper end unless the trials agree to 10 ms).
     return ['left', 'right'].map((eye) => {
       const e = r[eye] || {};
-      return `${eye}: latency ${calFmt(e.latency_ms, 0)} ms`;
-    }).join(' · ') + (r.applied === false ? ' (reported, not applied)' : '');
+      const applied = typeof e.applied_ms === 'number'
+        ? `, applied ${calFmt(e.applied_ms, 0)} ms`
+        : ` (not applied${e.why_not ? ': ' + e.why_not : ''})`;
+      return `${eye}: latency ${calFmt(e.latency_ms, 0)} ± ${calFmt(e.uncertainty_ms, 0)} ms${applied}`;
+    }).join(' · ');
   }
   return '';
 }
