@@ -38,7 +38,10 @@ RUN apt-get update \
 
 # video opens /dev/video*, dialout the Maestro's /dev/ttyACM*. compose.yaml adds the host's
 # group ids too (group_add), since the device nodes carry the host's numbers.
-RUN useradd --system --uid 10001 --user-group --groups video,dialout \
+# The group's id is fixed too (useradd --user-group would take the next free system id, 999):
+# the docs and the state volume's owner say 10001:10001.
+RUN groupadd --system --gid 10001 vergence \
+ && useradd --system --uid 10001 --gid vergence --groups video,dialout \
       --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin vergence \
  && install -d -o vergence -g vergence -m 750 /var/lib/vergence
 # What must outlive the container (calibration, recordings, a generated token): state.dir of

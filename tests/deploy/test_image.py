@@ -108,9 +108,13 @@ def ensureBase(build_dir):
     folder = os.path.join(build_dir, "image-base")
     os.makedirs(folder, exist_ok=True)
     tarball = os.path.join(folder, "bookworm-minbase-slim.tar")
+    if os.path.isdir(tarball):  # left by a run before the format was named
+        shutil.rmtree(tarball)
     if not os.path.isfile(tarball):
         partial = tarball + ".partial"
-        command = ["mmdebstrap", "--variant=minbase", "--quiet"]
+        # The format named, not left to the file name: mmdebstrap guesses it from the
+        # extension, and "….tar.partial" made a directory.
+        command = ["mmdebstrap", "--variant=minbase", "--format=tar", "--quiet"]
         command += [f"--dpkgopt={option}" for option in SLIM_DPKG_OPTIONS]
         command += ["bookworm", partial]
         result = run(command, BASE_TIMEOUT_S)
@@ -159,6 +163,14 @@ def tearDownModule():
         run(["podman", "image", "unmount", IMAGE], 120)
 
 
+def healthcheck():
+    # podman's inspect keeps it beside Config, docker's inside it.
+    found = Image.inspect.get("Healthcheck") or Image.inspect["Config"].get("Healthcheck")
+    if not found:
+        raise AssertionError("the image has no health check (built without --format docker?)")
+    return found
+
+
 class ImageTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
@@ -167,7 +179,7 @@ class ImageTest(unittest.TestCase):
     def testMetadataKeepsUserHealthCheckPortAndVolume(self):
         self.assertEqual(self.config["User"], "vergence")
         # --format docker keeps the health check (an OCI image would have none).
-        self.assertEqual(self.config["Healthcheck"]["Test"], ["CMD", "/usr/local/bin/vergence-healthcheck"])
+        self.assertEqual(healthcheck()["Test"], ["CMD", "/usr/local/bin/vergence-healthcheck"])
         self.assertIn("8080/tcp", self.config["ExposedPorts"])
         self.assertEqual(list(self.config["Volumes"]), ["/var/lib/vergence"])
         self.assertEqual(self.config["Entrypoint"][0], "/usr/local/bin/vergence-server")
@@ -247,13 +259,13 @@ class ImageTest(unittest.TestCase):
         self.assertIn(b"<html", index[2].lower())
 
         check_env = dict(environment, VERGENCE_PORT=str(port), VERGENCE_HEALTH_TIMEOUT_S="5")
-        check = run(self.chrooted(self.config["Healthcheck"]["Test"][1:], check_env), 30)
+        check = run(self.chrooted(healthcheck()["Test"][1:], check_env), 30)
         self.assertEqual(check.returncode, 0, check.stderr)
 
         process.send_signal(signal.SIGTERM)
         self.assertEqual(process.wait(timeout=STOP_TIMEOUT_S), 0)
         # ... and the same check says no once nothing answers.
-        self.assertNotEqual(run(self.chrooted(self.config["Healthcheck"]["Test"][1:], check_env), 30).returncode, 0)
+        self.assertNotEqual(run(self.chrooted(healthcheck()["Test"][1:], check_env), 30).returncode, 0)
 
     @staticmethod
     def stopIfRunning(process):
