@@ -208,15 +208,7 @@ void MjpegHttpCamera::onPart(const MultipartPart& part) {
   state_.timestamp_detail = detail;
   state_.timing_uncertainty_s = frame.timing_uncertainty_s;
   newest_ = std::move(frame);
-  state_.ok = true;
-  state_.error.clear();
-  ++state_.frames;
-  ++rate_window_frames_;
-  if (arrival - rate_window_start_ >= 1.0) {
-    state_.fps = rate_window_frames_ / (arrival - rate_window_start_);
-    rate_window_start_ = arrival;
-    rate_window_frames_ = 0;
-  }
+  arrivals_.arrived(state_, arrival);
   arrived_.notify_all();
 }
 

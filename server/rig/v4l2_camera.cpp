@@ -441,15 +441,7 @@ void V4L2Camera::publish(cv::Mat image, double arrival_s, BufferStamp stamp,
       " (" + format_detail_ + ")";
   state_.timing_uncertainty_s = frame.timing_uncertainty_s;
   newest_ = std::move(frame);
-  state_.ok = true;
-  state_.error.clear();
-  ++state_.frames;
-  ++rate_window_frames_;
-  if (arrival_s - rate_window_start_ >= 1.0) {
-    state_.fps = rate_window_frames_ / (arrival_s - rate_window_start_);
-    rate_window_start_ = arrival_s;
-    rate_window_frames_ = 0;
-  }
+  arrivals_.arrived(state_, arrival_s);
   arrived_.notify_all();
 }
 

@@ -13,6 +13,7 @@
 #include <string>
 #include <thread>
 
+#include "vergence/rig/arrival_meter.hpp"
 #include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/camera_timing.hpp"
 #include "vergence/rig/jpeg_decoder.hpp"
@@ -78,8 +79,7 @@ class MjpegHttpCamera final : public CameraSource {
   std::optional<Frame> newest_;
   std::uint64_t taken_ = 0;
   CameraState state_;
-  double rate_window_start_ = 0;
-  std::uint64_t rate_window_frames_ = 0;
+  ArrivalMeter arrivals_;  // ok, frames and fps of state_
   FailureLog failures_;
   std::jthread thread_;  // last: it uses everything above
 };

@@ -13,6 +13,7 @@
 
 #include <opencv2/videoio.hpp>
 
+#include "vergence/rig/arrival_meter.hpp"
 #include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/stereo_camera.hpp"
@@ -52,8 +53,7 @@ class OpenCvCamera final : public CameraSource {
   std::optional<Frame> newest_;
   std::uint64_t taken_ = 0;  // highest sequence handed out, to count dropped frames
   CameraState state_;
-  double rate_window_start_ = 0;
-  std::uint64_t rate_window_frames_ = 0;
+  ArrivalMeter arrivals_;  // ok, frames and fps of state_
   FailureLog failures_;
   std::jthread thread_;  // last: it uses everything above
 };

@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "vergence/rig/arrival_meter.hpp"
 #include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/camera_timing.hpp"
 #include "vergence/rig/clock.hpp"
@@ -82,8 +83,7 @@ class V4L2Camera final : public CameraSource {
   std::uint64_t taken_ = 0;  // highest sequence handed out, to count dropped frames
   CameraState state_;
   std::string format_detail_;  // what the driver granted, for the state's timestamp detail
-  double rate_window_start_ = 0;
-  std::uint64_t rate_window_frames_ = 0;
+  ArrivalMeter arrivals_;  // ok, frames and fps of state_
   FailureLog failures_;
   std::jthread thread_;  // last: it uses everything above
 };
