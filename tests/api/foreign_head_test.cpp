@@ -61,6 +61,32 @@ std::optional<Reading> converge(int head_port, int server_port, double z_mm) {
   return Reading{s.body["depth_mm"].get<double>(), truth.body["true_depth_mm"].get<double>()};
 }
 
+// A server that knows the head at `head_port` only through its pty Maestro and its streams,
+// configured with the nominal values; its calibration file is `name` in the temp folder.
+Config serverFor(const Config& head, int head_port, const std::string& name) {
+  const std::string base = "http://127.0.0.1:" + std::to_string(head_port);
+  Config config = apiTestConfig();
+  config.servos.device = head.sim.maestro_pty;
+  config.cameras.left = base + "/stream/left.mjpg";
+  config.cameras.right = base + "/stream/right.mjpg";
+  config.calibration.file = tempPath(name);
+  std::filesystem::remove(config.calibration.file);
+  return config;
+}
+
+// Starts a calibration procedure and waits (at most `max_s`) for its job to end: the job.
+nlohmann::json runProcedure(int port, const std::string& name, double max_s) {
+  const JsonReply started = request(port, "POST", "/api/calibration/procedures/" + name);
+  if (started.status != 202) return started.body;
+  nlohmann::json job;
+  for (int i = 0; i < static_cast<int>(max_s / 0.05); ++i) {
+    job = request(port, "GET", "/api/calibration").body["job"];
+    if (job.value("state", "") != "running") break;
+    ::usleep(50000);
+  }
+  return job;
+}
+
 }  // namespace
 
 TEST(ForeignHead, ASecondServerCalibratesAHeadItKnowsOnlyThroughItsPorts) {
@@ -74,15 +100,9 @@ TEST(ForeignHead, ASecondServerCalibratesAHeadItKnowsOnlyThroughItsPorts) {
   for (Joint joint : kAllJoints) head.servos.joint(joint).servo_speed_deg_s = 200;
   auto head_app = startApp(head);
   ASSERT_TRUE(head_app);
-  const std::string base = "http://127.0.0.1:" + std::to_string(head_app->port());
 
-  Config config = apiTestConfig();
-  config.servos.device = head.sim.maestro_pty;
-  config.cameras.left = base + "/stream/left.mjpg";
-  config.cameras.right = base + "/stream/right.mjpg";
+  Config config = serverFor(head, head_app->port(), "calibration.json");
   config.control.mode = "geometric";
-  config.calibration.file = tempPath("calibration.json");
-  std::filesystem::remove(config.calibration.file);
   auto server = startApp(config);
   ASSERT_TRUE(server);
   const int port = server->port();
@@ -120,38 +140,36 @@ TEST(ForeignHead, ASecondServerCalibratesAHeadItKnowsOnlyThroughItsPorts) {
 
 namespace {
 
-// The rotation procedure of a server told `told` about a head wired as `head` says, through
-// the head's pty Maestro (where channel numbers are real) and its streams; the job's faults.
-nlohmann::json rotationFaults(const std::function<void(Config&)>& miswire) {
+// The faults the rotation procedure of a server miswired by `miswire` names, through the
+// head's pty Maestro (where channel numbers are real) and its streams, as one text; empty (and
+// a test failure) when the procedure did not end with a list of faults.
+std::string rotationFaultWords(const std::function<void(Config&)>& miswire) {
   Config head = apiTestConfig();
   head.control.mode = "manual";
   head.sim.maestro_pty = tempPath("maestro-rotation");
   auto head_app = startApp(head);
-  if (!head_app) return "the head did not start";
-  const std::string base = "http://127.0.0.1:" + std::to_string(head_app->port());
-
-  Config config = apiTestConfig();
-  config.servos.device = head.sim.maestro_pty;
-  config.cameras.left = base + "/stream/left.mjpg";
-  config.cameras.right = base + "/stream/right.mjpg";
+  if (!head_app) {
+    ADD_FAILURE() << "the head did not start";
+    return "";
+  }
+  Config config = serverFor(head, head_app->port(), "calibration-rotation.json");
   miswire(config);
   config.control.mode = "manual";
-  config.calibration.file = tempPath("calibration-rotation.json");
-  std::filesystem::remove(config.calibration.file);
   auto server = startApp(config);
-  if (!server) return "the server did not start";
-  const JsonReply started = request(server->port(), "POST", "/api/calibration/procedures/rotation");
-  if (started.status != 202) return started.raw;
-  nlohmann::json job;
-  for (int i = 0; i < 1200; ++i) {  // at most 60 s
-    job = request(server->port(), "GET", "/api/calibration").body["job"];
-    if (job.value("state", "") != "running") break;
-    ::usleep(50000);
+  if (!server) {
+    ADD_FAILURE() << "the server did not start";
+    return "";
   }
+  const nlohmann::json job = runProcedure(server->port(), "rotation", 60);
   server.reset();
   std::filesystem::remove(config.calibration.file);
-  if (job.value("state", "") != "done") return job;
-  return job["result"]["faults"];
+  const nlohmann::json& faults = job.contains("result") ? job["result"]["faults"] : job;
+  if (job.value("state", "") != "done" || !faults.is_array() || faults.empty()) {
+    ADD_FAILURE() << "no faults named: " << job.dump();
+    return "";
+  }
+  std::printf("faults: %s\n", faults.dump().c_str());
+  return faults.dump();
 }
 
 }  // namespace
@@ -160,26 +178,20 @@ nlohmann::json rotationFaults(const std::function<void(Config&)>& miswire) {
 // plugs swapped, and the neck's. In-process the simulated rig maps joints itself, so these
 // need the Maestro on its port.
 TEST(ForeignHead, RotationNamesTheEyesChannelsSwapped) {
-  const nlohmann::json faults = rotationFaults([](Config& config) {
+  const std::string words = rotationFaultWords([](Config& config) {
     std::swap(config.servos.joint(Joint::Left).channel, config.servos.joint(Joint::Right).channel);
   });
-  ASSERT_TRUE(faults.is_array()) << faults.dump();
-  ASSERT_FALSE(faults.empty()) << faults.dump();
-  const std::string words = faults.dump();
-  std::printf("faults: %s\n", words.c_str());
+  ASSERT_FALSE(words.empty());
   EXPECT_NE(words.find("each other's channels"), std::string::npos) << words;
   EXPECT_NE(words.find("servos.joints.left.channel"), std::string::npos) << words;
   EXPECT_NE(words.find("servos.joints.right.channel"), std::string::npos) << words;
 }
 
 TEST(ForeignHead, RotationNamesPanAndTiltExchanged) {
-  const nlohmann::json faults = rotationFaults([](Config& config) {
+  const std::string words = rotationFaultWords([](Config& config) {
     std::swap(config.servos.joint(Joint::Pan).channel, config.servos.joint(Joint::Tilt).channel);
   });
-  ASSERT_TRUE(faults.is_array()) << faults.dump();
-  ASSERT_FALSE(faults.empty()) << faults.dump();
-  const std::string words = faults.dump();
-  std::printf("faults: %s\n", words.c_str());
+  ASSERT_FALSE(words.empty());
   EXPECT_NE(words.find("pan and tilt are on each other's channels"), std::string::npos) << words;
   EXPECT_NE(words.find("servos.joints.pan.channel"), std::string::npos) << words;
   EXPECT_NE(words.find("servos.joints.tilt.channel"), std::string::npos) << words;
@@ -188,13 +200,10 @@ TEST(ForeignHead, RotationNamesPanAndTiltExchanged) {
 TEST(ForeignHead, RotationTellsSwappedCamerasFromSwappedChannels) {
   // Crossed images again, but now the channels are right and the streams exchanged: the two
   // parallel views say which (the room shows further left in the right camera's image).
-  const nlohmann::json faults = rotationFaults([](Config& config) {
+  const std::string words = rotationFaultWords([](Config& config) {
     std::swap(config.cameras.left, config.cameras.right);
   });
-  ASSERT_TRUE(faults.is_array()) << faults.dump();
-  ASSERT_FALSE(faults.empty()) << faults.dump();
-  const std::string words = faults.dump();
-  std::printf("faults: %s\n", words.c_str());
+  ASSERT_FALSE(words.empty());
   EXPECT_NE(words.find("the cameras are swapped"), std::string::npos) << words;
   EXPECT_EQ(words.find("servos.joints.left.channel"), std::string::npos) << words;
 }
@@ -209,26 +218,13 @@ TEST(ForeignHead, TimingMeasuresALatencyNobodyToldTheServerAndTheLoopStillConver
   head.sim.maestro_pty = tempPath("maestro-timing");
   auto head_app = startApp(head);
   ASSERT_TRUE(head_app);
-  const std::string base = "http://127.0.0.1:" + std::to_string(head_app->port());
 
-  Config config = apiTestConfig();
-  config.servos.device = head.sim.maestro_pty;
-  config.cameras.left = base + "/stream/left.mjpg";
-  config.cameras.right = base + "/stream/right.mjpg";
+  Config config = serverFor(head, head_app->port(), "calibration-timing.json");
   config.control.mode = "geometric";
-  config.calibration.file = tempPath("calibration-timing.json");
-  std::filesystem::remove(config.calibration.file);
   auto server = startApp(config);
   ASSERT_TRUE(server);
   const int port = server->port();
-  const JsonReply started = request(port, "POST", "/api/calibration/procedures/timing");
-  ASSERT_EQ(started.status, 202) << started.raw;
-  nlohmann::json job;
-  for (int i = 0; i < 1800; ++i) {  // at most 90 s
-    job = request(port, "GET", "/api/calibration").body["job"];
-    if (job.value("state", "") != "running") break;
-    ::usleep(50000);
-  }
+  const nlohmann::json job = runProcedure(port, "timing", 90);
   ASSERT_EQ(job.value("state", ""), "done") << job.dump();
   std::printf("timing over the ports: %s\n", job["result"].dump().c_str());
   const double period_ms = 1000.0 / config.cameras.fps;
