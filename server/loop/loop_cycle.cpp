@@ -133,8 +133,24 @@ void LoopCycle::commandAngles(const geometry::HeadAngles& angles) {
   }
   if (plan.empty()) return;
   send(plan.now);
-  pending_return_ = plan.then;
+  keepPendingReturn(plan);
   approach_ = plan.approach;
+}
+
+// A second command while the first still has its second half to come (jogs of two joints in a
+// row, as a calibration's pan step sends them) must not drop that half: the joint would stay
+// at its via, arrived from the wrong side, a deadband from where its target says.
+void LoopCycle::keepPendingReturn(const control::MovePlan& plan) {
+  if (!pending_return_) {
+    pending_return_ = plan.then;
+    return;
+  }
+  rig::JointPositions then = plan.then.value_or(plan.now);
+  for (int i = 0; i < 4; ++i) {
+    if (!plan.moved[i]) then[i] = (*pending_return_)[i];
+  }
+  pending_return_ = then;
+  if (*pending_return_ == plan.now) pending_return_.reset();
 }
 
 void LoopCycle::setMode(const std::string& mode) {
@@ -147,7 +163,11 @@ void LoopCycle::setMode(const std::string& mode) {
 
 void LoopCycle::jog(Joint joint, double delta_deg) {
   ensureStarted();
-  geometry::HeadAngles a = angles();
+  // The other joints stay as they are (one still on its way from below keeps its via and the
+  // return to come); the jogged one moves from where it is going.
+  rig::JointPositions from = targets_;
+  if (pending_return_) from[static_cast<int>(joint)] = (*pending_return_)[static_cast<int>(joint)];
+  geometry::HeadAngles a = context_.anglesOf(from);
   switch (joint) {
     case Joint::Pan: a.pan_deg += delta_deg; break;
     case Joint::Tilt: a.tilt_deg += delta_deg; break;
@@ -243,7 +263,7 @@ void LoopCycle::apply(const control::ControlCommand& command, const vision::Ster
   if (plan.empty()) return;
   const geometry::HeadAngles from = angles();
   send(plan.now);
-  pending_return_ = plan.then;
+  keepPendingReturn(plan);
   approach_ = plan.approach;
   shiftTracks(faces, from, context_.anglesOf(plan.then.value_or(plan.now)));
   if (command.fixation) ++fixations_;

@@ -12,6 +12,7 @@
 
 #include "loop_test_support.hpp"
 #include "vergence/experiment/fixation.hpp"
+#include "vergence/sim/error_profile.hpp"
 
 namespace vergence::loop {
 namespace {
@@ -68,6 +69,38 @@ TEST(LoopCommands, JogIsClampedAndFlaggedAtTheLimit) {
   EXPECT_GE(s.servos[1].position_qus, tilt.min_qus);
   EXPECT_LE(s.servos[1].position_qus, tilt.max_qus);
   EXPECT_TRUE(s.servos[1].at_limit);
+}
+
+// An eye that must arrive from below goes to a via first and returns from there; a jog of
+// another joint sent before it returns (a calibration's pan step sends three in a row) must
+// neither drop that return nor send it early. Either way the horn rests a deadband from where
+// the target says, arrived from above: the fit then read a neck step 0.36 deg short.
+TEST(LoopCommands, AJogOfAnotherJointKeepsAnEyesReturnFromBelow) {
+  Config config = steppedConfig(100, "manual");
+  config.sim.profile = "seed-like";  // its horns have the configured deadband (16 qus)
+  SimLoop sim(config);
+  const JointConfig& left = config.servos.joint(Joint::Left);
+  stepFrames(sim.loop, 2);
+  // The left eye's direction is -1: an inward turn lowers its pulse, so it comes from below.
+  ASSERT_TRUE(sim.loop.jog(Joint::Left, 8).isOk());
+  ASSERT_TRUE(sim.loop.jog(Joint::Right, -3).isOk());
+  ASSERT_TRUE(sim.loop.jog(Joint::Pan, 2).isOk());
+  stepFrames(sim.loop, 30);
+  const LoopStatus s = sim.loop.status();
+  const int wanted = left.neutral_qus - static_cast<int>(std::lround(8 * left.qus_per_degree));
+  EXPECT_EQ(s.servos[static_cast<int>(Joint::Left)].position_qus, wanted);
+  // Arrived from below: the horn rests half a deadband under the pulse.
+  const sim::ErrorProfile profile = sim::ErrorProfile::fromConfig(config);
+  ASSERT_EQ(left.deadband_qus, 16);
+  EXPECT_NEAR(sim.rig->simulationState().physical.left_deg,
+              profile.physicalAngle(left, Joint::Left, wanted - 8), 1e-6);
+
+  // And a second jog of the same eye while its return is pending starts from where it is going.
+  ASSERT_TRUE(sim.loop.jog(Joint::Left, 4).isOk());
+  ASSERT_TRUE(sim.loop.jog(Joint::Left, 1).isOk());
+  stepFrames(sim.loop, 30);
+  EXPECT_EQ(sim.loop.status().servos[static_cast<int>(Joint::Left)].position_qus,
+            left.neutral_qus - static_cast<int>(std::lround(13 * left.qus_per_degree)));
 }
 
 TEST(LoopCommands, RecenterWorksInEveryModeAndTheControllerStartsAgain) {

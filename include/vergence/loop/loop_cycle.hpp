@@ -63,6 +63,7 @@ class LoopCycle {
   void adopt(const PulseReadback::Adoption& actual);
   void commandAngles(const geometry::HeadAngles& angles);
   void apply(const control::ControlCommand& command, const vision::StereoFaces& faces);
+  void keepPendingReturn(const control::MovePlan& plan);
   void shiftTracks(const vision::StereoFaces& faces, const geometry::HeadAngles& from,
                    const geometry::HeadAngles& to);
   void measureDepth(const vision::StereoFaces& faces, double time_s);
