@@ -412,6 +412,12 @@ CalibrationSample CalibrationService::addSample(const cv::Vec3d& point_mm, bool 
   std::lock_guard lock(mutex_);
   int group = 0;
   for (const auto& s : samples_) group = std::max(group, s.group + 1);
+  // With steps, the first is the fixation again with the neck from below like the others: it
+  // replaces the automatic one, whose neck may rest a deadband to either side.
+  if (!steps.empty() && steps.front().pan_step_deg == 0) {
+    sample = steps.front();
+    steps.erase(steps.begin());
+  }
   sample.group = group;
   samples_.push_back(sample);
   for (CalibrationSample& s : steps) {

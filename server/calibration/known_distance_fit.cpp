@@ -259,8 +259,16 @@ KnownDistanceFit fitKnownDistances(const control::ControlContext& given,
     free[k] = true;
   }
   free[kTiltScale] = span(samples, nominal, Joint::Tilt) >= options.min_span_deg;
-  // Samples straight ahead see the neck's offset only as the eyes': it needs the head turned.
-  free[kPanScale] = free[kPanOffset] = span(samples, nominal, Joint::Pan) >= options.min_span_deg;
+  // The neck turned between samples (pan steps, off-axis places) tells its scale: the eyes
+  // turn back by as much as it turns. Its offset stays nominal unless the face was placed off
+  // the axis: a neck turned by p with the eyes turned back by p looks where a straight neck
+  // does, and what tells them apart is only the eyes' parallax (under a tenth of p at 30 cm)
+  // and the vergence's cos(p). Left free with pan steps alone it ran to 10 deg on seed-like
+  // heads (truth 0.2) and read depth 5 % off through that cosine.
+  free[kPanScale] = span(samples, nominal, Joint::Pan) >= options.min_span_deg;
+  free[kPanOffset] = free[kPanScale] && std::any_of(samples.begin(), samples.end(), [](const auto& s) {
+                       return std::abs(s.point_mm[0]) > 0.05 * std::abs(s.point_mm[2]);
+                     });
   free[kOpticalCentre] = options.fit_optical_centre && distances >= 3;
   const FitProblem problem(nominal, samples, free);
 

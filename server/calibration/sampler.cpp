@@ -144,12 +144,24 @@ CalibrationSample averageAtRest(loop::ControlLoop& loop, const SamplerOptions& o
   }
 }
 
-// In manual mode: the head turned by `pan_deg` with the eyes turned back as much, then the
-// eyes brought onto the held face point by its pixel offsets (nominal camera: a step or two
-// is enough, and the sample does not need it centred, only seen well).
+// Waits until the loop has taken the last command and the head rests again (any face).
+void waitAtRest(loop::ControlLoop& loop, const SamplerOptions& options) {
+  averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
+}
+
+// In manual mode: the neck turned by `pan_deg`, arriving from below as the eyes always do, with
+// the eyes turned back as much, then the eyes brought onto the held face point by its pixel
+// offsets (nominal camera: a step or two is enough, and the sample does not need it centred,
+// only seen well). From below because a horn stops up to half its deadband short of the pulse,
+// on the side it came from: a neck that came down to one step and up to the other turns 16 qus
+// (0.36 deg) less between them than commanded, which the fit read as a neck scale 6 % low.
 CalibrationSample panStep(loop::ControlLoop& loop, const control::ControlContext& nominal,
                           double pan_deg, const SamplerOptions& options) {
-  loop.jog(Joint::Pan, pan_deg);
+  const JointConfig& pan = nominal.servos.joint(Joint::Pan);
+  const double below_deg = (std::ceil(pan.deadband_qus) + 2) / pan.qus_per_degree;
+  loop.jog(Joint::Pan, pan_deg - below_deg);
+  waitAtRest(loop, options);
+  loop.jog(Joint::Pan, below_deg);
   loop.jog(Joint::Left, -pan_deg);
   loop.jog(Joint::Right, pan_deg);
   CalibrationSample at = averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
@@ -192,22 +204,27 @@ std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const contr
   const std::string mode = loop.status().mode;
   loop.setMode("manual");
   try {
-    for (double step : {options.pan_step_deg, -options.pan_step_deg}) {
+    // The fixation again, its neck now from below too (where the automatic mode left the neck,
+    // it may rest a deadband away), then a step either way.
+    double at_deg = 0;  // the neck's turn from the fixation now
+    for (double step : {0.0, options.pan_step_deg, -options.pan_step_deg}) {
       // Stay inside the neck's range; a step that would leave it is left out.
       const double pan = nominal.angleOf(Joint::Pan, main.targets[static_cast<int>(Joint::Pan)]) + step;
       const geometry::AngleRange range = nominal.range(Joint::Pan);
       if (pan < range.low_deg || pan > range.high_deg) continue;
-      if (progress) progress("pan step " + std::to_string(static_cast<int>(step)) + " deg");
-      CalibrationSample s = panStep(loop, nominal, step, options);
+      if (progress) progress(step == 0 ? std::string("the fixation, neck from below")
+                                       : "pan step " + std::to_string(static_cast<int>(step)) + " deg");
+      CalibrationSample s = panStep(loop, nominal, step - at_deg, options);
+      at_deg = step;
       s.point_mm = main.point_mm;
-      s.straight_ahead = false;
+      s.straight_ahead = main.straight_ahead && step == 0;
       s.pan_step_deg = step;
       steps.push_back(s);
-      // Back where the fixation was (the automatic mode takes it from there).
-      loop.jog(Joint::Pan, -step);
-      loop.jog(Joint::Left, step);
-      loop.jog(Joint::Right, -step);
     }
+    // Back where the fixation was (the automatic mode takes it from there).
+    loop.jog(Joint::Pan, -at_deg);
+    loop.jog(Joint::Left, at_deg);
+    loop.jog(Joint::Right, -at_deg);
   } catch (...) {
     loop.setMode(mode);
     throw;

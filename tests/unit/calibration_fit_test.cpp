@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 #include "vergence/calibration/known_distance_fit.hpp"
@@ -44,16 +45,21 @@ TrueHead makeHead(double baseline_mm = 100) {
 // The samples: that spot as the true head sees it, and the detector's box centre (the face's
 // centre, with a pixel of jitter).
 CalibrationSample observe(const TrueHead& h, const cv::Vec3d& point, std::mt19937& rng,
-                          double noise_px = 0.05, double spot_mm = 8.0) {
+                          double noise_px = 0.05, double spot_mm = 8.0,
+                          std::optional<double> pan_step_deg = std::nullopt) {
   std::normal_distribution<double> noise(0, noise_px), box_noise(0, 0.4), spot(0, spot_mm);
   // The face is a board facing the head: the held spot lies across the line of sight.
   cv::Vec3d across(point[2], 0, -point[0]);
   across /= cv::norm(across);
   const cv::Vec3d held = point + spot(rng) * across + cv::Vec3d(0, spot(rng), 0);
-  const auto angles = control::aimAt(h.nominal, held, {});
+  auto angles = control::aimAt(h.nominal, held, {});
+  EXPECT_TRUE(angles);
+  // A pan step: the neck turned from there, the eyes verged back onto the spot.
+  if (pan_step_deg) angles = h.nominal.head.vergeOn(held, angles->pan_deg + *pan_step_deg, angles->tilt_deg);
   EXPECT_TRUE(angles);
   CalibrationSample s;
   s.point_mm = point;
+  s.straight_ahead = !pan_step_deg;
   static int next_group = 0;  // each observation holds its own spot of the face
   s.group = next_group++;
   for (Joint j : kAllJoints) {
@@ -90,17 +96,19 @@ CalibrationSample observe(const TrueHead& h, const cv::Vec3d& point, std::mt1993
 }
 
 // Where the fitted head triangulates a face that the true head sees at `point`.
-cv::Vec3d readPoint(const control::ControlContext& model, const TrueHead& h, const cv::Vec3d& point) {
+cv::Vec3d readPoint(const control::ControlContext& model, const TrueHead& h, const cv::Vec3d& point,
+                    std::optional<double> neck_off_deg = std::nullopt) {
   std::mt19937 rng(99);
-  const CalibrationSample s = observe(h, point, rng, 0.0, 1e-9);
+  const CalibrationSample s = observe(h, point, rng, 0.0, 1e-9, neck_off_deg);
   const auto hit = geometry::triangulateRays(model.head, model.anglesOf(s.targets),
                                              model.camera(geometry::Eye::Left).pixelToRay(s.centres[0]),
                                              model.camera(geometry::Eye::Right).pixelToRay(s.centres[1]));
   return hit ? hit->point_mm : cv::Vec3d(std::nan(""), 0, 0);
 }
 
-double readDepth(const control::ControlContext& model, const TrueHead& h, const cv::Vec3d& point) {
-  return readPoint(model, h, point)[2];
+double readDepth(const control::ControlContext& model, const TrueHead& h, const cv::Vec3d& point,
+                 std::optional<double> neck_off_deg = std::nullopt) {
+  return readPoint(model, h, point, neck_off_deg)[2];
 }
 
 control::ControlContext applied(const control::ControlContext& nominal, const KnownDistanceFit& fit) {
@@ -172,6 +180,43 @@ TEST(KnownDistanceFit, WhatTheSamplesCannotTellStaysNominalAndSaysSo) {
       EXPECT_TRUE(p.fitted) << p.name;
       EXPECT_GT(p.sigma, 0) << p.name;
     }
+  }
+}
+
+// Samples straight ahead turn both eyes alike, so they tell only the sum of the eyes' scales;
+// a neck turned either way with the eyes turned back on the same spot tells each. The neck's
+// own offset stays nominal: turned by p with the eyes turned back by p, the head looks where
+// a straight one does (free, it ran to 10 deg on seed-like simulated heads).
+TEST(KnownDistanceFit, PanStepsTellTheEyesScalesApart) {
+  const TrueHead h = makeHead();
+  std::mt19937 rng(6);
+  std::vector<CalibrationSample> samples;
+  for (double d : {300.0, 600.0, 1000.0, 1500.0}) {
+    // The steps hold the fixation's spot of the face (here its centre): one group.
+    const CalibrationSample fixation = observe(h, {0, 0, d}, rng, 0.05, 1e-9);
+    samples.push_back(fixation);
+    for (double step : {4.0, -4.0}) {
+      samples.push_back(observe(h, {0, 0, d}, rng, 0.05, 1e-9, step));
+      samples.back().group = fixation.group;
+    }
+  }
+  const KnownDistanceFit fit = fitKnownDistances(h.nominal, samples);
+  for (const FittedParameter& p : fit.parameters) {
+    if (p.name == "left.scale") {
+      EXPECT_NEAR(p.value, 1.015, 0.003);
+    } else if (p.name == "right.scale") {
+      EXPECT_NEAR(p.value, 0.984, 0.003);
+    } else if (p.name == "pan.scale") {
+      EXPECT_TRUE(p.fitted);
+    } else if (p.name == "pan.offset_deg") {
+      EXPECT_FALSE(p.fitted);
+    }
+  }
+  // With the eyes turned unequally (the neck held up to a deadband off, 0.36 deg), the depth
+  // is still right.
+  const control::ControlContext model = applied(h.nominal, fit);
+  for (double neck : {-0.4, 0.0, 0.4}) {
+    EXPECT_NEAR(readDepth(model, h, {0, 0, 1200}, neck), 1200, 0.002 * 1200) << neck;
   }
 }
 

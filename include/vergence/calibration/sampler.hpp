@@ -40,13 +40,10 @@ struct SamplerOptions {
   // A head that never holds still that long (a twitching loop, a slow camera) still gives a
   // sample at the timeout: its longest still run, when it has at least this many frames.
   int min_average_frames = 8;
-  // After the fixation, the head turned this far either way with the eyes on the same spot:
-  // the eyes then point asymmetrically at the same distance, which tells their scales apart
-  // from the vergence alone (0: none).
-  // Pan steps either way after a sample (the eyes re-fixate in manual mode): they tie the two
-  // eyes' scales to the pan's. Off by default: on the seed-like simulated head they made the
-  // fit worse (pan offset, eye offsets and the face's placement trade off; see issue 9's note).
-  double pan_step_deg = 0.0;
+  // After the fixation, the head turned this far either way with the eyes on the same spot
+  // (they re-fixate in manual mode): the eyes then point asymmetrically at the same distance,
+  // which tells their scales apart, where samples straight ahead only tell their sum (0: none).
+  double pan_step_deg = 4.0;
 };
 
 // Progress, for the caller that shows it: a short text.
@@ -57,7 +54,8 @@ CalibrationSample takeSample(loop::ControlLoop& loop, const cv::Vec3d& point_mm,
                              const SamplerOptions& options = {}, const SampleProgress& progress = {});
 
 // After takeSample: the pan steps of options.pan_step_deg (in manual mode, restored after),
-// each a sample of the same face point. `nominal`: the configuration's head (its cameras steer
+// each a sample of the same face point, the first the fixation itself again (step 0) with the
+// neck arriving from below as at the steps; the caller keeps that one instead of `main`. `nominal`: the configuration's head (its cameras steer
 // the eyes back onto the face). Throws SampleError.
 std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const control::ControlContext& nominal,
                                             const CalibrationSample& main, const SamplerOptions& options = {},
