@@ -62,7 +62,13 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
     plan.at_limit[i] = limited;
     const int delta = std::abs(wanted - current[i]);
     if (delta == 0) continue;
-    const bool small = delta < config.deadband_qus;
+    // A horn at rest lags its pulse by half the deadband on the side it came from. Onward, any
+    // change moves it; back the other way, the first deadband's worth of change only crosses
+    // that lag (a 16 qus step back on a 16 qus deadband moves nothing). A neck that took such a
+    // step for a move hunted: tilt walked 5991-6039 and back in 16 qus steps for 25 s.
+    const int travel = wanted > current[i] ? 1 : -1;
+    const bool reverses = approach[i] != travel;
+    const bool small = reverses ? delta <= config.deadband_qus : delta < config.deadband_qus;
     plan.below_deadband[i] = small;
     if (small && command.policy[i] == MovePolicy::HoldIfSmall) continue;
     plan.moved[i] = true;
@@ -75,10 +81,12 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
       needs_return = needs_return || via.has_value();
     } else if (small && command.policy[i] == MovePolicy::Decisive) {
       plan.now[i] = overshootTarget(config, current[i], wanted);
+      plan.approach[i] = wanted > plan.now[i] ? 1 : -1;  // the return's direction
       plan.below_deadband[i] = false;  // both moves are decisive
       needs_return = true;
     } else {
       plan.now[i] = wanted;
+      plan.approach[i] = travel;
     }
   }
   if (needs_return) plan.then = final_targets;

@@ -48,6 +48,38 @@ TEST(MovePlanner, DecisiveSmallNeckMoveOvershootsAndReturnsBothAboveTheDeadband)
   EXPECT_FALSE(plan.moved[0]);
 }
 
+// A horn lags its pulse by half the deadband on the side it came from: a step back by the
+// whole deadband only crosses that lag and moves nothing, so it is a small one; onward, the
+// same step moves it.
+TEST(MovePlanner, ANeckStepBackByTheDeadbandIsSmallOnwardItIsNot) {
+  const ServosConfig servos = defaultServos();
+  const int deadband = static_cast<int>(servos.joint(Joint::Tilt).deadband_qus);
+  const rig::JointPositions now{5984, 6039, 5984, 5984};
+  const Approach came_up{0, 1, 1, 1};
+  const auto back = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 6039 - deadband, 5984, 5984}, MovePolicy::Decisive),
+                             came_up);
+  ASSERT_TRUE(back.then);
+  EXPECT_GT(std::abs(back.now[1] - now[1]), deadband);
+  EXPECT_EQ((*back.then)[1], 6039 - deadband);
+  EXPECT_EQ(back.approach[1], 1);  // it returns upward: the lag stays on the same side
+  const auto held = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 6039 - deadband, 5984, 5984}, MovePolicy::HoldIfSmall),
+                             came_up);
+  EXPECT_TRUE(held.empty());
+  const auto onward = planMove(contextOf(servos), now,
+                               commandFor(servos, {5984, 6039 + deadband, 5984, 5984}, MovePolicy::Decisive),
+                               came_up);
+  EXPECT_FALSE(onward.then);
+  EXPECT_EQ(onward.now[1], 6039 + deadband);
+  EXPECT_EQ(onward.approach[1], 1);
+  const auto down = planMove(contextOf(servos), now,
+                             commandFor(servos, {5984, 6039 - 3 * deadband, 5984, 5984}, MovePolicy::Decisive),
+                             came_up);
+  EXPECT_FALSE(down.then);
+  EXPECT_EQ(down.approach[1], -1);
+}
+
 TEST(MovePlanner, OvershootTurnsAroundAtALimit) {
   const ServosConfig servos = defaultServos();
   const int max = servos.joint(Joint::Tilt).max_qus;

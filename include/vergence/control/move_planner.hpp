@@ -21,7 +21,7 @@ namespace vergence::control {
 
 // The side each joint's horn last arrived from: +1 from below (lower positions), -1 from
 // above, 0 not known (power-up). Only the eyes are kept to one side (the neck's rest errors
-// do not change the vergence).
+// do not change the vergence); the neck's side tells which of its moves its deadband swallows.
 using Approach = std::array<int, 4>;
 
 struct MovePlan {
