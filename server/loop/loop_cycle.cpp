@@ -311,8 +311,14 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   }
   // Frames exposed while the horns may still move show the head somewhere it is not
   // commanded to be, and until the pulses are read back it may not be where it was sent:
-  // stream them, do not control from them.
-  if (!settle_.settledAt(exposure) || readback_.confirming()) {
+  // stream them, do not control from them. A frame whose timing is uncertain may have been
+  // exposed as early as its uncertainty says: it counts as still only if even then the horns
+  // had arrived. (The image's own check below cannot tell a small move's stale frames from
+  // fresh ones: both stand still. Taken at their stamp, a head 150 ms late behind its
+  // stamps made 17 qus tilt steps on frames from before the last one and hunted for 25 s.)
+  const double timing_uncertainty =
+      std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
+  if (!settle_.settledAt(exposure - timing_uncertainty) || readback_.confirming()) {
     ++skipped_;
     publish(frame, exposure, false);
     return;

@@ -12,6 +12,7 @@
 
 #include "loop_test_support.hpp"
 #include "vergence/experiment/fixation.hpp"
+#include "vergence/rig/camera_timing.hpp"
 #include "vergence/sim/error_profile.hpp"
 
 namespace vergence::loop {
@@ -101,6 +102,30 @@ TEST(LoopCommands, AJogOfAnotherJointKeepsAnEyesReturnFromBelow) {
   stepFrames(sim.loop, 30);
   EXPECT_EQ(sim.loop.status().servos[static_cast<int>(Joint::Left)].position_qus,
             left.neutral_qus - static_cast<int>(std::lround(13 * left.qus_per_degree)));
+}
+
+// A frame stamped only on arrival may have been exposed up to its timing uncertainty
+// earlier: it shows the head at rest only once even that earliest exposure is after the horns
+// arrived. Taken at its stamp, a frame from before a small tilt step looks as still as one
+// from after it, and a head 150 ms late behind its stamps hunted its tilt for 25 s.
+TEST(LoopCommands, AFrameOfUncertainTimingIsStillOnlyOnceItsEarliestExposureIs) {
+  const auto framesSkippedAfterASmallTiltStep = [](bool stamp_exposure) {
+    Config config = steppedConfig(100, "manual");
+    config.sim.latency_ms = 150;
+    config.sim.stamp_exposure = stamp_exposure;
+    SimLoop sim(config);
+    stepFrames(sim.loop, 5);
+    const std::uint64_t before = sim.loop.status().frames_skipped_settling;
+    EXPECT_TRUE(sim.loop.jog(Joint::Tilt, 0.4).isOk());  // 18 qus: a tenth of a degree's travel
+    stepFrames(sim.loop, 30);
+    return sim.loop.status().frames_skipped_settling - before;
+  };
+  // The simulator's own exposure stamps: the settle model alone decides (the frames exposed
+  // during the move, delivered 150 ms later: 6 here).
+  EXPECT_LE(framesSkippedAfterASmallTiltStep(true), 8u);
+  // Arrival stamps, latency unknown (0.35 s either way): at 30 fps ten frames and more.
+  EXPECT_GE(framesSkippedAfterASmallTiltStep(false),
+            static_cast<std::uint64_t>(std::floor(rig::kUnknownArrivalLatencyUncertaintyS * 30)));
 }
 
 TEST(LoopCommands, RecenterWorksInEveryModeAndTheControllerStartsAgain) {

@@ -29,10 +29,15 @@ struct ExposureEstimate {
 // How sure an estimate is. A known latency leaves the jitter of the path; an unknown one
 // leaves what such a source typically hides: nothing for the simulator's exact stamp, about a
 // frame and its encoding for a driver stamp taken at transfer, the whole path for arrivals.
+// A stamp is never before the exposure, so these are the largest latency a frame may hide
+// (the window either side of the stamp: its late half costs nothing, no command comes before
+// the frame is seen). A part header is an IP camera's own stamp, which mjpg-streamer takes when
+// it grabs the frame, after the webcam's own 50-150 ms: at 0.1 s a head 150 ms late behind its
+// stamps was measured still while moving, and its tilt hunted 50 qus to and fro for 25 s.
 inline constexpr double kKnownLatencyUncertaintyS = 0.005;
-inline constexpr double kUnknownDriverLatencyUncertaintyS = 0.06;
-inline constexpr double kUnknownPartHeaderLatencyUncertaintyS = 0.1;
-inline constexpr double kUnknownArrivalLatencyUncertaintyS = 0.25;
+inline constexpr double kUnknownDriverLatencyUncertaintyS = 0.12;
+inline constexpr double kUnknownPartHeaderLatencyUncertaintyS = 0.3;
+inline constexpr double kUnknownArrivalLatencyUncertaintyS = 0.35;
 
 // cameras.latency_ms for one eye (0 left, 1 right), in seconds.
 std::optional<double> configuredLatencyS(const CamerasConfig& cameras, int eye);
