@@ -2,6 +2,7 @@
 #include "vergence/calibration/calibration_service.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
@@ -401,11 +402,13 @@ CalibrationSample CalibrationService::addSample(const cv::Vec3d& point_mm, bool 
     std::atomic<bool>& flag;
     ~Release() { flag = false; }
   } release{sampling_};
+  const auto started = std::chrono::steady_clock::now();
   CalibrationSample sample = takeSample(loop_, point_mm, straight_ahead, options);
   // The steps need the fixation's face point held; a step that fails loses only itself.
   std::vector<CalibrationSample> steps;
   try {
-    steps = takePanSteps(loop_, nominalContext(), sample, options);
+    steps = takePanSteps(loop_, nominalContext(), sample, options, {},
+                         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   } catch (const SampleError&) {
     steps.clear();
   }

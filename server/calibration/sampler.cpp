@@ -198,23 +198,36 @@ CalibrationSample takeSample(loop::ControlLoop& loop, const cv::Vec3d& point_mm,
 
 std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const control::ControlContext& nominal,
                                             const CalibrationSample& main, const SamplerOptions& options,
-                                            const SampleProgress& progress) {
+                                            const SampleProgress& progress, double spent_s) {
   std::vector<CalibrationSample> steps;
   if (options.pan_step_deg <= 0) return steps;
+  const auto started = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return spent_s + std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  };
   const std::string mode = loop.status().mode;
   loop.setMode("manual");
   try {
     // The fixation again, its neck now from below too (where the automatic mode left the neck,
     // it may rest a deadband away), then a step either way.
     double at_deg = 0;  // the neck's turn from the fixation now
+    double longest_s = 0;  // the longest step so far: what the next one may take
     for (double step : {0.0, options.pan_step_deg, -options.pan_step_deg}) {
       // Stay inside the neck's range; a step that would leave it is left out.
       const double pan = nominal.angleOf(Joint::Pan, main.targets[static_cast<int>(Joint::Pan)]) + step;
       const geometry::AngleRange range = nominal.range(Joint::Pan);
       if (pan < range.low_deg || pan > range.high_deg) continue;
+      // The fixation again alone would tell nothing new: without time for a step after it,
+      // none is taken.
+      const double needed_s = step == 0 ? 2 * std::max(longest_s, 3.0) : std::max(longest_s, 3.0);
+      if (elapsed() + needed_s > options.budget_s) break;
       if (progress) progress(step == 0 ? std::string("the fixation, neck from below")
                                        : "pan step " + std::to_string(static_cast<int>(step)) + " deg");
-      CalibrationSample s = panStep(loop, nominal, step - at_deg, options);
+      const double before_s = elapsed();
+      SamplerOptions at = options;
+      if (step != 0) at.average_frames = std::min(options.average_frames, options.pan_step_frames);
+      CalibrationSample s = panStep(loop, nominal, step - at_deg, at);
+      longest_s = std::max(longest_s, elapsed() - before_s);
       at_deg = step;
       s.point_mm = main.point_mm;
       s.straight_ahead = main.straight_ahead && step == 0;
@@ -230,6 +243,8 @@ std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const contr
     throw;
   }
   loop.setMode(mode);
+  // The fixation again with no step after it tells nothing the first did not.
+  if (steps.size() == 1) steps.clear();
   return steps;
 }
 

@@ -42,7 +42,8 @@ std::unique_ptr<app::Application> startApp(const Config& config, std::unique_ptr
 JsonReply request(int port, const std::string& method, const std::string& path,
                   const std::optional<std::string>& body) {
   httplib::Client client("127.0.0.1", port);
-  client.set_read_timeout(10, 0);
+  // A calibration sample may take its 20 s to converge and a few more for its pan steps.
+  client.set_read_timeout(30, 0);
   httplib::Request req;
   req.method = method;
   req.path = path;

@@ -44,6 +44,11 @@ struct SamplerOptions {
   // (they re-fixate in manual mode): the eyes then point asymmetrically at the same distance,
   // which tells their scales apart, where samples straight ahead only tell their sum (0: none).
   double pan_step_deg = 4.0;
+  int pan_step_frames = 24;  // frames averaged at each step (the fixation again: average_frames)
+  // The steps are taken while the whole sample has taken less than this; a step that would
+  // end later is left out (the fit does without). A client waits for all of it, and the
+  // contract promises an answer about when the convergence's 20 s are up.
+  double budget_s = 20.0;
 };
 
 // Progress, for the caller that shows it: a short text.
@@ -57,8 +62,9 @@ CalibrationSample takeSample(loop::ControlLoop& loop, const cv::Vec3d& point_mm,
 // each a sample of the same face point, the first the fixation itself again (step 0) with the
 // neck arriving from below as at the steps; the caller keeps that one instead of `main`. `nominal`: the configuration's head (its cameras steer
 // the eyes back onto the face). Throws SampleError.
+// `spent_s`: how long the fixation took (the steps share options.budget_s with it).
 std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const control::ControlContext& nominal,
                                             const CalibrationSample& main, const SamplerOptions& options = {},
-                                            const SampleProgress& progress = {});
+                                            const SampleProgress& progress = {}, double spent_s = 0);
 
 }  // namespace vergence::calibration
