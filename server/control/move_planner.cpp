@@ -63,14 +63,17 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
     const int delta = std::abs(wanted - current[i]);
     if (delta == 0) continue;
     // A horn at rest lags its pulse by half the deadband on the side it came from. Onward, any
-    // change moves it; back the other way, the first deadband's worth of change only crosses
-    // that lag (a 16 qus step back on a 16 qus deadband moves nothing). A neck that took such a
-    // step for a move hunted: tilt walked 5991-6039 and back in 16 qus steps for 25 s.
+    // change moves it by as much; back the other way, the first deadband's worth of change
+    // only crosses that lag (a 16 qus step back on a 16 qus deadband moves nothing): such a
+    // reversal is swallowed, and a decisive one overshoots and returns, arriving from the
+    // side it came from. A small step onward goes straight: overshooting it would turn the
+    // horn round and land it on the other side of its pulse, moving it the step plus the
+    // whole deadband (a tilt 15 qus apart then hunted 31 qus to and fro, 1.6 s a round).
     const int travel = wanted > current[i] ? 1 : -1;
-    const bool reverses = approach[i] != travel;
-    const bool small = reverses ? delta <= config.deadband_qus : delta < config.deadband_qus;
-    plan.below_deadband[i] = small;
-    if (small && command.policy[i] == MovePolicy::HoldIfSmall) continue;
+    const bool swallowed = approach[i] != travel && delta <= config.deadband_qus;
+    const bool small = delta < config.deadband_qus;
+    plan.below_deadband[i] = small || swallowed;
+    if ((small || swallowed) && command.policy[i] == MovePolicy::HoldIfSmall) continue;
     plan.moved[i] = true;
     final_targets[i] = wanted;
     if (approachesFromBelow(joint)) {
@@ -79,7 +82,7 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
       plan.approach[i] = via || wanted > current[i] ? 1 : -1;
       plan.below_deadband[i] = plan.below_deadband[i] && !via;
       needs_return = needs_return || via.has_value();
-    } else if (small && command.policy[i] == MovePolicy::Decisive) {
+    } else if (swallowed && command.policy[i] == MovePolicy::Decisive) {
       plan.now[i] = overshootTarget(config, current[i], wanted);
       plan.approach[i] = wanted > plan.now[i] ? 1 : -1;  // the return's direction
       plan.below_deadband[i] = false;  // both moves are decisive
@@ -87,6 +90,7 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
     } else {
       plan.now[i] = wanted;
       plan.approach[i] = travel;
+      if (!swallowed && command.policy[i] == MovePolicy::Decisive) plan.below_deadband[i] = false;
     }
   }
   if (needs_return) plan.then = final_targets;

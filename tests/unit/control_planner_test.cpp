@@ -49,8 +49,8 @@ TEST(MovePlanner, DecisiveSmallNeckMoveOvershootsAndReturnsBothAboveTheDeadband)
 }
 
 // A horn lags its pulse by half the deadband on the side it came from: a step back by the
-// whole deadband only crosses that lag and moves nothing, so it is a small one; onward, the
-// same step moves it.
+// whole deadband only crosses that lag and moves nothing, so it is swallowed (held, or
+// overshot and returned); onward, any step moves it by as much.
 TEST(MovePlanner, ANeckStepBackByTheDeadbandIsSmallOnwardItIsNot) {
   const ServosConfig servos = defaultServos();
   const int deadband = static_cast<int>(servos.joint(Joint::Tilt).deadband_qus);
@@ -73,6 +73,15 @@ TEST(MovePlanner, ANeckStepBackByTheDeadbandIsSmallOnwardItIsNot) {
   EXPECT_FALSE(onward.then);
   EXPECT_EQ(onward.now[1], 6039 + deadband);
   EXPECT_EQ(onward.approach[1], 1);
+  // A small step onward goes straight, decisive as it is: an overshoot and return would land
+  // the horn on the far side of its pulse, a deadband further than asked.
+  const auto small_onward = planMove(contextOf(servos), now,
+                                     commandFor(servos, {5984, 6039 + 5, 5984, 5984}, MovePolicy::Decisive),
+                                     came_up);
+  EXPECT_FALSE(small_onward.then);
+  EXPECT_EQ(small_onward.now[1], 6039 + 5);
+  EXPECT_EQ(small_onward.approach[1], 1);
+  EXPECT_FALSE(small_onward.below_deadband[1]);
   const auto down = planMove(contextOf(servos), now,
                              commandFor(servos, {5984, 6039 - 3 * deadband, 5984, 5984}, MovePolicy::Decisive),
                              came_up);
