@@ -158,7 +158,8 @@ void waitAtRest(loop::ControlLoop& loop, const SamplerOptions& options) {
 CalibrationSample panStep(loop::ControlLoop& loop, const control::ControlContext& nominal,
                           double pan_deg, const SamplerOptions& options) {
   const JointConfig& pan = nominal.servos.joint(Joint::Pan);
-  const double below_deg = (std::ceil(pan.deadband_qus) + 2) / pan.qus_per_degree;
+  // Below by twice the configured deadband and more, as the planner's vias: a real one may be larger.
+  const double below_deg = (2 * std::ceil(pan.deadband_qus) + 2) / pan.qus_per_degree;
   loop.jog(Joint::Pan, pan_deg - below_deg);
   waitAtRest(loop, options);
   loop.jog(Joint::Pan, below_deg);

@@ -10,6 +10,16 @@ namespace vergence::control {
 
 namespace {
 
+// A real servo's deadband may be larger than the configuration says (the HXT900's datasheet
+// says 4 us, 16 qus; others say 5 or 8 us): a via below takes one and a half times the
+// configured width, so that the return from it still moves the horn on a head whose deadband
+// is up to that. (A return of the deadband plus one on a head with a larger one does not move
+// the horn at all: the eye rests on the wrong side of its pulse, and seed-like seed 1 with
+// such horns read 150 cm 1.5 % long after calibration; with this margin 0.2 % short.)
+int viaStep(const JointConfig& joint) {
+  return static_cast<int>(std::ceil(1.5 * joint.deadband_qus)) + 1;
+}
+
 double angleOf(const geometry::HeadAngles& a, Joint joint) {
   switch (joint) {
     case Joint::Pan: return a.pan_deg;
@@ -34,7 +44,7 @@ int overshootTarget(const JointConfig& joint, int current, int wanted) {
 // straight there (it comes from below anyway, with the horn already lagging on that side).
 std::optional<int> belowTarget(const JointConfig& joint, int current, int wanted, int approach) {
   if (joint.deadband_qus <= 0) return std::nullopt;
-  const int step = static_cast<int>(std::ceil(joint.deadband_qus)) + 1;
+  const int step = viaStep(joint);
   const int rise = wanted - current;
   if (rise >= step || (rise > 0 && approach > 0)) return std::nullopt;
   const int via = wanted - step;

@@ -28,6 +28,8 @@ constexpr double kSeedPrincipalPointPx = 8.0;
 constexpr double kSeedK1 = 0.06;
 constexpr double kSeedK2 = 0.03;
 constexpr double kSeedAheadErrorMm = 2.0;
+constexpr double kSeedDeadbandFactor = 1.125;
+constexpr double kSeedDeadbandSpread = 0.375;
 
 ErrorProfile seedLike(const Config& config) {
   ErrorProfile p;
@@ -51,6 +53,9 @@ ErrorProfile seedLike(const Config& config) {
     k[1] = symmetric(rng, kSeedK2);
   }
   p.optical_centre_ahead_error_mm = symmetric(rng, kSeedAheadErrorMm);
+  // A horn's deadband is rarely its datasheet's: drawn last, from three quarters of the
+  // configured width to 1.5 times it, so that the loop cannot rely on knowing it.
+  for (double& d : p.deadband_qus) d *= kSeedDeadbandFactor + symmetric(rng, kSeedDeadbandSpread);
   return p;
 }
 

@@ -90,11 +90,12 @@ TEST(LoopCommands, AJogOfAnotherJointKeepsAnEyesReturnFromBelow) {
   const LoopStatus s = sim.loop.status();
   const int wanted = left.neutral_qus - static_cast<int>(std::lround(8 * left.qus_per_degree));
   EXPECT_EQ(s.servos[static_cast<int>(Joint::Left)].position_qus, wanted);
-  // Arrived from below: the horn rests half a deadband under the pulse.
+  // Arrived from below: the horn rests half its own deadband (not the configured one) under
+  // the pulse.
   const sim::ErrorProfile profile = sim::ErrorProfile::fromConfig(config);
-  ASSERT_EQ(left.deadband_qus, 16);
+  const double half = profile.deadband_qus[static_cast<int>(Joint::Left)] / 2;
   EXPECT_NEAR(sim.rig->simulationState().physical.left_deg,
-              profile.physicalAngle(left, Joint::Left, wanted - 8), 1e-6);
+              profile.physicalAngle(left, Joint::Left, wanted - half), 1e-6);
 
   // And a second jog of the same eye while its return is pending starts from where it is going.
   ASSERT_TRUE(sim.loop.jog(Joint::Left, 4).isOk());

@@ -36,11 +36,15 @@ TEST(SimErrorProfile, SeedLikeStaysWithinTheIssuesBoundsAndIsNotZero) {
     for (double e : p.hfov_error_deg) EXPECT_LE(std::abs(e), 2.0);
     for (double e : p.neutral_offset_deg) EXPECT_LE(std::abs(e), 0.5);
     for (double e : p.scale_error) EXPECT_LE(std::abs(e), 0.02);
-    for (double e : p.deadband_qus) EXPECT_EQ(e, 16);  // 4 us total width
+    // The configured 16 qus (4 us) is not what the horns have: 12 to 24 qus.
+    for (double e : p.deadband_qus) {
+      EXPECT_GE(e, 0.75 * 16);
+      EXPECT_LE(e, 1.5 * 16);
+    }
     EXPECT_GT(p.noise_sigma, 0);
     EXPECT_GT(p.blur_sigma, 0);
     total += std::abs(p.hfov_error_deg[0]) + std::abs(p.neutral_offset_deg[2]) +
-             std::abs(p.scale_error[3]);
+             std::abs(p.scale_error[3]) + std::abs(p.deadband_qus[2] - 16) / 16;
   }
   EXPECT_GT(total, 50 * 0.3);  // the errors are really drawn, not all near zero
 }
