@@ -144,9 +144,10 @@ CalibrationSample averageAtRest(loop::ControlLoop& loop, const SamplerOptions& o
   }
 }
 
-// Waits until the loop has taken the last command and the head rests again (any face).
-void waitAtRest(loop::ControlLoop& loop, const SamplerOptions& options) {
-  averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
+// Waits until the loop has taken the last command and the head rests again (any face): one
+// frame's look at where the face is then.
+CalibrationSample glanceAtRest(loop::ControlLoop& loop, const SamplerOptions& options) {
+  return averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
 }
 
 // In manual mode: the neck turned by `pan_deg`, arriving from below as the eyes always do, with
@@ -161,11 +162,11 @@ CalibrationSample panStep(loop::ControlLoop& loop, const control::ControlContext
   // Below by twice the configured deadband and more, as the planner's vias: a real one may be larger.
   const double below_deg = (2 * std::ceil(pan.deadband_qus) + 2) / pan.qus_per_degree;
   loop.jog(Joint::Pan, pan_deg - below_deg);
-  waitAtRest(loop, options);
+  glanceAtRest(loop, options);
   loop.jog(Joint::Pan, below_deg);
   loop.jog(Joint::Left, -pan_deg);
   loop.jog(Joint::Right, pan_deg);
-  CalibrationSample at = averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
+  CalibrationSample at = glanceAtRest(loop, options);
   for (int refine = 0; refine < 2; ++refine) {
     double worst = 0;
     for (int e = 0; e < 2; ++e) {
@@ -175,7 +176,7 @@ CalibrationSample panStep(loop::ControlLoop& loop, const control::ControlContext
                geometry::vergenceCorrectionDeg(nominal.camera(eye), eye, at.centres[e]));
     }
     if (worst < 1.5) break;
-    at = averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
+    at = glanceAtRest(loop, options);
   }
   return averageAtRest(loop, options, false, true, {});
 }

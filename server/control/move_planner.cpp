@@ -100,7 +100,7 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
     } else {
       plan.now[i] = wanted;
       plan.approach[i] = travel;
-      if (!swallowed && command.policy[i] == MovePolicy::Decisive) plan.below_deadband[i] = false;
+      if (command.policy[i] == MovePolicy::Decisive) plan.below_deadband[i] = false;
     }
   }
   if (needs_return) plan.then = final_targets;
