@@ -2,6 +2,7 @@
 #include "vergence/loop/loop_cycle.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 #include "vergence/control/acquisition.hpp"
@@ -12,6 +13,7 @@
 #include "vergence/control/move_planner.hpp"
 #include "vergence/geometry/joint_mapping.hpp"
 #include "vergence/geometry/triangulation.hpp"
+#include "vergence/log/log.hpp"
 
 namespace vergence::loop {
 
@@ -81,7 +83,11 @@ void LoopCycle::send(const rig::JointPositions& targets) {
   last_command_s_ = rig_.clock().now();
   // The controller clamps too; what it sent is what the head will do.
   targets_ = rig_.servos().lastTargets();
-  settle_.commanded(targets_, rig_.clock().now());
+  const bool reference_at_rest = settle_.restingOver(newest_earliest_exposure_s_, last_command_s_);
+  settle_.commanded(targets_, last_command_s_);
+  latency_.commanded(last_command_s_, settle_, config_.servos,
+                     {context_.camera(geometry::Eye::Left).fx(), context_.camera(geometry::Eye::Right).fx()},
+                     latency_ours_, reference_at_rest);
   still_check_ = true;
   still_looks_ = 0;
   still_reference_ = {};
@@ -296,8 +302,40 @@ void LoopCycle::updateTarget(const vision::StereoFaces& faces) {
   }
 }
 
+// A camera is the learner's while nobody else gave its latency (configured, measured by the
+// timing procedure) and its frames' timing is in doubt (not the simulator's exact stamps); a
+// value it learnt is applied, and offered again if cleared. Not in manual mode: the timing
+// procedure steps the eyes there, timing them against the latency it found in place.
+void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
+  const rig::StereoCameraStatus cameras = rig_.cameras().status();
+  const std::array<const rig::CameraState*, 2> state{&cameras.left, &cameras.right};
+  const std::array<const rig::Frame*, 2> eyes{&frame.left, &frame.right};
+  latency_.observe(frame, {state[0]->latency_s.value_or(0.0), state[1]->latency_s.value_or(0.0)});
+  for (int eye = 0; eye < 2; ++eye) {
+    const rig::CameraState& c = *state[eye];
+    const std::optional<double> applied = latency_.learning(eye).applied_s;
+    const bool ours = eyes[eye]->timestamp_source != rig::TimestampSource::Simulated &&
+                      (c.latency_origin == rig::LatencyOrigin::Unknown ||
+                       (applied && c.latency_origin == rig::LatencyOrigin::Measured && c.latency_s &&
+                        std::abs(*c.latency_s - *applied) < 1e-9));
+    if (!ours && applied) latency_.released(eye);
+    latency_ours_[eye] = ours;
+    if (!ours || controller_->name() == "manual") continue;
+    if (const std::optional<double> learnt = latency_.takeUpdate(eye)) {
+      rig_.cameras().setLatencyS(eye, *learnt);
+      log::info("loop", std::string(eye == 0 ? "left" : "right") + " camera's latency learnt from " +
+                            std::to_string(latency_.learning(eye).consensus->agreeing) + " moves: " +
+                            std::to_string(static_cast<int>(std::lround(1000 * *learnt))) + " ms");
+    }
+  }
+  newest_earliest_exposure_s_ =
+      std::min(frame.left.timestamp_s - frame.left.timing_uncertainty_s,
+               frame.right.timestamp_s - frame.right.timing_uncertainty_s);
+}
+
 void LoopCycle::process(const rig::StereoFrame& frame) {
   ++received_;
+  learnLatency(frame);
   const double exposure = std::min(frame.left.timestamp_s, frame.right.timestamp_s);
   if (last_frame_time_ >= 0 && exposure > last_frame_time_) {
     const double hz = 1.0 / (exposure - last_frame_time_);

@@ -18,6 +18,7 @@
 #include "vergence/control/settle_model.hpp"
 #include "vergence/geometry/head_calibration.hpp"
 #include "vergence/loop/frame_sink.hpp"
+#include "vergence/loop/latency_learner.hpp"
 #include "vergence/loop/loop_status.hpp"
 #include "vergence/loop/pulse_readback.hpp"
 #include "vergence/rig/rig.hpp"
@@ -72,6 +73,7 @@ class LoopCycle {
   bool stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
                       const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
+  void learnLatency(const rig::StereoFrame& frame);
 
   Config config_;
   rig::Rig& rig_;
@@ -117,6 +119,11 @@ class LoopCycle {
   std::uint64_t processed_ = 0;
   std::uint64_t fixations_ = 0;
   std::array<JointStatus, 4> joints_{};
+  // Each camera's latency, learnt from the moves while the loop works (latency_learner.hpp),
+  // for cameras whose latency nobody else gave; the newest frame's earliest possible exposure.
+  LatencyLearner latency_;
+  std::array<bool, 2> latency_ours_{};
+  double newest_earliest_exposure_s_ = -1e9;
   std::string last_command_;
   double last_command_s_ = 0;
 

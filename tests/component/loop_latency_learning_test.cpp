@@ -1,0 +1,107 @@
+// The loop learns its cameras' latency from its own moves (loop/latency_learner.hpp): on the
+// simulated rig with arrival stamps only, a latency nobody told it is found on the safe side
+// within a few fixations, and the head then follows a moving face about as well as when told.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "loop_test_support.hpp"
+#include "vergence/experiment/fixation.hpp"
+
+namespace vergence::loop {
+namespace {
+
+using experiment::fixateOn;
+using testing::SimLoop;
+using testing::steppedConfig;
+
+Config arrivalStamped(double true_latency_ms, std::optional<double> told_ms = std::nullopt) {
+  Config config = steppedConfig(100, "geometric");
+  config.sim.latency_ms = true_latency_ms;
+  config.sim.stamp_exposure = false;
+  config.cameras.left_latency_ms = config.cameras.right_latency_ms = told_ms;
+  return config;
+}
+
+// Three fixations at different places: a dozen moves of each eye.
+void fixateAround(SimLoop& sim) {
+  for (const cv::Vec3d& p : {cv::Vec3d(0, 0, 600), cv::Vec3d(120, -40, 450), cv::Vec3d(-90, 30, 800)}) {
+    ASSERT_TRUE(fixateOn(sim.loop, *sim.rig, p, 900).converged) << p;
+  }
+}
+
+TEST(LoopLatencyLearning, ALatencyNobodyToldIsLearntOnTheSafeSide) {
+  for (const double latency_ms : {0.0, 50.0, 150.0}) {
+    SimLoop sim(arrivalStamped(latency_ms));
+    EXPECT_EQ(sim.loop.status().cameras.left.latency_origin, rig::LatencyOrigin::Unknown);
+    fixateAround(sim);
+    const rig::StereoCameraStatus cameras = sim.loop.status().cameras;
+    for (const rig::CameraState* camera : {&cameras.left, &cameras.right}) {
+      ASSERT_EQ(camera->latency_origin, rig::LatencyOrigin::Measured) << latency_ms;
+      ASSERT_TRUE(camera->latency_s);
+      const double learnt_ms = 1000 * *camera->latency_s;
+      std::printf("true %.0f ms: learnt %.1f ms\n", latency_ms, learnt_ms);
+      // Never short (a frame exposed during a move would pass for a still one); at most about
+      // a frame long (the frame clock's phase at the commands, which a stepped loop never varies).
+      EXPECT_GE(learnt_ms, latency_ms);
+      EXPECT_LE(learnt_ms, latency_ms + 50);
+      EXPECT_LT(camera->timing_uncertainty_s, 0.01);
+    }
+  }
+}
+
+TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
+  SimLoop told(arrivalStamped(100, 120.0));
+  fixateAround(told);
+  EXPECT_EQ(told.loop.status().cameras.left.latency_origin, rig::LatencyOrigin::Configured);
+  EXPECT_DOUBLE_EQ(*told.loop.status().cameras.left.latency_s, 0.120);
+
+  Config exact = steppedConfig(100, "geometric");  // the simulator's exposure stamps
+  exact.sim.latency_ms = 100;
+  SimLoop simulated(exact);
+  fixateAround(simulated);
+  EXPECT_EQ(simulated.loop.status().cameras.left.latency_origin, rig::LatencyOrigin::Unknown);
+  EXPECT_FALSE(simulated.loop.status().cameras.left.latency_s);
+}
+
+// The figure-eight (300 x 150 mm at 600 mm, 100 mm/s, 12 s) after the fixations, RMS px per eye.
+double figureEightRms(SimLoop& sim) {
+  SimTargetConfig motion;
+  motion.motion = SimMotion::FigureEight;
+  motion.position_mm = {0, 0, 600};
+  motion.width_mm = 300;
+  motion.height_mm = 150;
+  motion.speed_mm_s = 100;
+  sim.rig->setTargetMotion(motion);
+  double sum2 = 0;
+  const int frames = static_cast<int>(12 * sim.config.cameras.fps);
+  for (int i = 0; i < frames; ++i) {
+    EXPECT_TRUE(sim.loop.step(1.0));
+    const rig::SimulationState s = sim.rig->simulationState();
+    for (geometry::Eye eye : {geometry::Eye::Left, geometry::Eye::Right}) {
+      const auto p = sim.rig->renderer().project(s.physical, eye, s.target_mm);
+      const double e = p ? std::hypot(p->x - sim.config.cameras.width / 2.0, p->y - sim.config.cameras.height / 2.0) : 1e3;
+      sum2 += e * e;
+    }
+  }
+  return std::sqrt(sum2 / (2.0 * frames));
+}
+
+TEST(LoopLatencyLearning, AHeadThatLearntItsLatencyFollowsAsWellAsOneThatWasTold) {
+  for (const double latency_ms : {150.0}) {
+    SimLoop learnt(arrivalStamped(latency_ms));
+    fixateAround(learnt);
+    SimLoop told(arrivalStamped(latency_ms, latency_ms));
+    fixateAround(told);
+    const double rms_learnt = figureEightRms(learnt), rms_told = figureEightRms(told);
+    std::printf("latency %.0f ms, figure-eight RMS: learnt %.1f px, told %.1f px\n", latency_ms,
+                rms_learnt, rms_told);
+    // The learnt latency is up to a frame long (the loop waits a frame more after each move);
+    // unknown, it waits a third of a second, and the RMS is two to three times the told one.
+    EXPECT_LE(rms_learnt, 1.5 * rms_told + 2) << latency_ms;
+  }
+}
+
+}  // namespace
+}  // namespace vergence::loop
