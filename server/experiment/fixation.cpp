@@ -1,6 +1,7 @@
 // Watching one fixation: stale frames skipped by exposure time, the reading taken by the rule.
 #include "vergence/experiment/fixation.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 namespace vergence::experiment {
@@ -11,6 +12,14 @@ std::uint64_t totalMoves(const loop::LoopStatus& s) {
   std::uint64_t total = 0;
   for (const auto& joint : s.servos) total += joint.moves;
   return total;
+}
+
+// The earliest this frame may have been exposed: a camera of unknown latency stamps it on
+// arrival, a third of a second after the scene it shows, and a reading taken on such frames
+// right after the target was placed would describe the place before.
+double earliestExposure(const loop::StatusFrame& frame) {
+  const auto& c = frame.status.cameras;
+  return frame.exposure_s - std::max(c.left.timing_uncertainty_s, c.right.timing_uncertainty_s);
 }
 
 void countCommands(FixationResult& result, const loop::LoopStatus& before,
@@ -79,8 +88,8 @@ FixationResult watchFixation(LoopObserver& observer, const FixationWatch& watch,
       result.aborted = true;
       break;
     }
-    // Exposed before the target stood there: it shows the old scene.
-    if (observed->exposure_s < watch.placed_at_s) continue;
+    // Perhaps exposed before the target stood there: it may show the old scene.
+    if (earliestExposure(*observed) < watch.placed_at_s) continue;
     if (s.settling) continue;  // not measured: the horns were still moving
     if (!fresh_seen) {
       fresh_seen = true;
