@@ -13,11 +13,12 @@ build_packages=(
   libmosquitto-dev
   libgtest-dev libgmock-dev
 )
-# What the tests drive the server with: stream readers, a pty peer, the browser, an MQTT
-# broker and its command-line clients, Prometheus's own metrics parser (promtool), and clang with
-# its libFuzzer and sanitizer runtimes for the fuzz targets (scripts/fuzz.sh).
+# What the tests and benchmarks drive the server with: stream readers, a pty peer, the browser, an
+# MQTT broker and its command-line clients, Prometheus's own metrics parser (promtool), clang with
+# its libFuzzer and sanitizer runtimes for the fuzz targets (scripts/fuzz.sh), and wrk for the
+# load benchmark (bench_status_load).
 test_packages=(
-  ffmpeg socat curl python3 python3-yaml
+  ffmpeg socat curl python3 python3-yaml wrk
   chromium fonts-dejavu-core systemd
   mosquitto mosquitto-clients prometheus
   clang-14 libclang-rt-14-dev

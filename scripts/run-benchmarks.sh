@@ -6,7 +6,7 @@ set -euo pipefail
 build=${1:-build}
 out="$build/bench-results"
 mkdir -p "$out"
-for bench in render detection loop streams api_latency; do
+for bench in render detection loop streams api_latency status_load; do
   binary="$build/bench/bench_$bench"
   [ -x "$binary" ] || { echo "run-benchmarks: $binary is not built" >&2; exit 1; }
   echo "== bench_$bench"
