@@ -6,11 +6,12 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 300
+SOAK_SECONDS ?= 600
 JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
 CMAKE_FLAGS ?=
 
-.PHONY: help deps build run test test-sanitize fuzz bench experiment image test-image clean
+.PHONY: help deps build run test test-sanitize fuzz bench soak experiment image test-image clean
 
 help: ## list the targets
 	@echo "usage: make TARGET [BUILD=build] [CONFIG=config/default.json] [JOBS=N]"
@@ -51,6 +52,15 @@ fuzz: deps ## every fuzz target for FUZZ_SECONDS (300) seconds, clang's libFuzze
 
 bench: build ## every benchmark once, results in BUILD/bench-results/
 	bash scripts/run-benchmarks.sh $(BUILD)
+
+# The server for SOAK_SECONDS with stream and event clients coming and going and the status
+# polled: passes when its resident memory is flat after the first minute and its file
+# descriptors come back (scripts/soak.py says how each is judged); samples in BUILD/soak/soak.csv.
+soak: ## the server soaked with clients coming and going for SOAK_SECONDS (600): memory and fds
+	bash scripts/install-deps.sh --build-only
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
+	cmake --build $(BUILD) -j $(JOBS) --target vergence-server
+	python3 scripts/soak.py --server $(BUILD)/vergence-server --seconds $(SOAK_SECONDS) --csv $(BUILD)/soak/soak.csv
 
 # The seed's depth protocol in full (18 distances x 5 samples; geometric and gradual; 100 and
 # 250 mm; the ideal and the seed-like simulated head) and issue 11's moving targets for every
