@@ -10,8 +10,9 @@ The clients (each a thread, with its own random generator made from the seed, so
 of arrivals, durations and URLs is the same every time; only the timing of the machine varies):
   - stream slots: connect to a stream (left, right or stereo, some with quality, width, fps or
     overlay options, so that several JPEG option sets come and go), read it for 1-20 s, hang up;
-    one session in eight stops reading for a few seconds first (a stalled viewer), one in eight
-    hangs up before reading anything;
+    one session in eight stops reading first (a stalled viewer: 1-3 s, which the server must
+    ride out, or 6-8 s, beyond http.idle_timeout_s, after which it may drop the client once its
+    writes time out, and then must free its place), one in eight hangs up before reading;
   - event slots: read /api/events for 1-20 s, hang up;
   - one poller: GET /api/status five times a second, a new connection each time.
 Slots idle 0.2-5 s between sessions. At most STREAM_SLOTS and EVENT_SLOTS clients at once, below
@@ -56,7 +57,8 @@ SAMPLE_EVERY_S = 5.0
 FLAT_AFTER_S = 60.0
 RSS_SLOPE_MB_PER_MIN = 0.5
 RSS_END_DRIFT_MB = 8.0
-FD_SETTLE_S = 20.0  # a stalled stream's write times out after http.idle_timeout_s (5 s)
+IDLE_TIMEOUT_S = 5.0  # the server's http.idle_timeout_s default: a write blocked this long fails
+FD_SETTLE_S = 20.0  # a stalled stream's write times out after IDLE_TIMEOUT_S
 
 STREAM_PATHS = [
     "/stream/left.mjpg", "/stream/right.mjpg", "/stream/stereo.mjpg",
@@ -78,7 +80,7 @@ class Tally:
 
     def __init__(self):
         self.lock = threading.Lock()
-        self.counts = {"stream_sessions": 0, "event_sessions": 0, "polls": 0, "failures": 0}
+        self.counts = {"stream_sessions": 0, "event_sessions": 0, "polls": 0, "failures": 0, "stalled_dropped": 0}
         self.open_streams = 0
         self.open_events = 0
         self.failure_notes = []
@@ -140,7 +142,10 @@ def long_lived_session(port, path, kind, seconds, stall_s, tally, stop):
             except socket.timeout:
                 continue
             if not chunk:
-                tally.fail(f"{path}: the server ended the {kind} after {seen} parts")
+                if stall_s > IDLE_TIMEOUT_S:
+                    tally.add("stalled_dropped")  # as designed: its writes timed out while it slept
+                else:
+                    tally.fail(f"{path}: the server ended the {kind} after {seen} parts (stalled {stall_s:.1f} s)")
                 return
             seen += (tail + chunk).count(marker)
             tail = chunk[-len(marker):]
@@ -159,7 +164,9 @@ def slot(port, kind, rng, tally, stop):
         seconds = rng.uniform(1.0, 20.0)
         path = rng.choice(STREAM_PATHS) if kind == "stream" else "/api/events"
         roll = rng.random()
-        stall_s = rng.uniform(2.0, 8.0) if kind == "stream" and roll < 0.125 else 0.0
+        stall_s = 0.0
+        if kind == "stream" and roll < 0.125:
+            stall_s = rng.uniform(1.0, 3.0) if roll < 0.0625 else rng.uniform(6.0, 8.0)
         try:
             if kind == "stream" and roll > 0.875:
                 # Hangs up before reading anything: the server finds out on its next write.
@@ -329,7 +336,8 @@ def soak(pid, port, args, csv_path):
                            slope < RSS_SLOPE_MB_PER_MIN))
             checks.append((f"rss at the end {flat[-1][1]:.1f} MB vs {flat[0][1]:.1f} MB at {flat[0][0]:.0f} s: "
                            f"{drift:+.1f} MB (within {RSS_END_DRIFT_MB}), peak {peak:.1f} MB", abs(drift) <= RSS_END_DRIFT_MB))
-    print(f"soak: {tally.counts['stream_sessions']} stream sessions, {tally.counts['event_sessions']} event sessions, "
+    print(f"soak: {tally.counts['stream_sessions']} stream sessions ({tally.counts['stalled_dropped']} stalled past the "
+          f"idle timeout and dropped, as designed), {tally.counts['event_sessions']} event sessions, "
           f"{tally.counts['polls']} status polls; samples in {csv_path}")
     for note in tally.failure_notes:
         print(f"  failure: {note}")
