@@ -39,6 +39,15 @@ class GuardedServer final : public httplib::Server {
  public:
   GuardedServer(RequestCounters& counters, std::size_t max_queued) : counters_(counters), max_queued_(max_queued) {}
 
+  // One request of a connection, without the connection's barrier: what escapes reaches the
+  // caller (the route fuzz target, which counts that as a broken contract).
+  void serveOne(httplib::Stream& stream) {
+    bool connection_closed = false;
+    takeCloseAfterAnswer();
+    process_request(stream, true, connection_closed, nullptr);
+    takeCloseAfterAnswer();
+  }
+
  private:
   static constexpr int kPollSliceMs = 50;
 
@@ -96,6 +105,8 @@ HttpServer::HttpServer(Services& services, const HttpConfig& http)
 }
 
 HttpServer::~HttpServer() { stop(); }
+
+void HttpServer::serveOne(httplib::Stream& stream) { static_cast<GuardedServer&>(*server_).serveOne(stream); }
 
 int HttpServer::threadCount() const { return http_.max_stream_clients + kMaxEventClients + kRequestWorkers; }
 

@@ -2,8 +2,9 @@
 # LLVMFuzzerTestOneInput, tests/fuzz/corpus/<target>/ holds its seeds and every crash found.
 # Always: a regression driver per target, linked with the core, that replays its corpus once as a
 # ctest test (gcc needs no libFuzzer). With VERGENCE_FUZZ and clang: the libFuzzer executables
-# (scripts/fuzz.sh), built from only the server sources the targets call, not the whole core.
-set(VERGENCE_FUZZ_TARGETS maestro_reply config json_body router_path stream_query)
+# (scripts/fuzz.sh), built from only the server sources the targets call, not the whole core;
+# fuzz_routes alone drives the whole server, so in that build the core itself is instrumented.
+set(VERGENCE_FUZZ_TARGETS maestro_reply config json_body router_path stream_query routes)
 set(fuzz_corpus ${CMAKE_CURRENT_SOURCE_DIR}/corpus)
 
 foreach(target ${VERGENCE_FUZZ_TARGETS})
@@ -37,10 +38,22 @@ if(VERGENCE_FUZZ)
     -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_include_directories(vergence_fuzz_server SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 
+  # The whole core for fuzz_routes, instrumented like the sources above; line tables only and
+  # -O1, which is what the sanitizers' reports need, so that its 160 files build in fewer minutes.
+  target_compile_options(vergence_core PRIVATE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+    -O1 -gline-tables-only)
+
   add_custom_target(fuzz_targets)
   foreach(target ${VERGENCE_FUZZ_TARGETS})
     add_executable(fuzz_${target} EXCLUDE_FROM_ALL fuzz_${target}.cpp)
-    target_link_libraries(fuzz_${target} PRIVATE vergence_fuzz_server)
+    if(target STREQUAL "routes")
+      target_link_libraries(fuzz_${target} PRIVATE vergence_core)
+      target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                             -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    else()
+      target_link_libraries(fuzz_${target} PRIVATE vergence_fuzz_server)
+    endif()
     target_link_options(fuzz_${target} PRIVATE ${fuzz_flags})
     add_dependencies(fuzz_targets fuzz_${target})
   endforeach()

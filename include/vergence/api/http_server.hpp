@@ -14,7 +14,10 @@
 #include "vergence/api/services.hpp"
 #include "vergence/config/config.hpp"
 
-namespace httplib { class Server; }
+namespace httplib {
+class Server;
+class Stream;
+}  // namespace httplib
 
 namespace vergence::api {
 
@@ -35,6 +38,12 @@ class HttpServer {
   void stop();
   int port() const { return port_; }
   const Router& router() const { return router_; }
+  // Reads one request from `stream` and writes its answer there, through everything a
+  // connection's request meets (access rules, routing, the handlers, httplib's own error
+  // answers, the counters) but without a socket, the pool or the listen thread: how the route
+  // fuzz target drives the real server in-process. Needs no start(); an exception that escapes
+  // the handlers' guards reaches the caller.
+  void serveOne(httplib::Stream& stream);
   // The worker pool's state (all zero before start).
   HttpPoolStats poolStats() const;
   // Workers in the pool: the stream cap, the event cap and the short-request workers.

@@ -47,6 +47,7 @@ class Application {
   record::Recorder& recorder() { return *recorder_; }
   rig::Rig& rig() { return *rig_; }
   const api::HttpServer& http() const { return *http_; }
+  api::HttpServer& http() { return *http_; }  // the route fuzz target serves requests through it
   // The MQTT bridge while running with an "mqtt" section, else nullptr.
   const mqtt::MqttBridge* mqtt() const { return mqtt_.get(); }
 
