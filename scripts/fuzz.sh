@@ -13,7 +13,7 @@ esac
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="${FUZZ_BUILD:-$here/build-fuzz}"
 jobs="${JOBS:-$(nproc)}"
-targets=(maestro_reply config json_body router_path stream_query)
+targets=(maestro_reply config json_body router_path stream_query routes)
 
 CC=clang-14 CXX=clang++-14 cmake -S "$here" -B "$build" -DVERGENCE_FUZZ=ON -DVERGENCE_BUILD_BENCH=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
@@ -24,9 +24,12 @@ for target in "${targets[@]}"; do
   work="$build/corpus/$target"
   crashes="$build/crashes/$target"
   mkdir -p "$work" "$crashes"
-  # Requests up to httplib's URI limit (8 KiB); the other inputs are small documents.
+  # Requests up to httplib's URI limit (8 KiB); the other inputs are small documents. One input
+  # of fuzz_routes may step the instrumented loop for a calibration sample's 20 simulated seconds.
+  timeout=10
+  [ "$target" = routes ] && timeout=60
   echo "fuzz: $target for ${seconds}s"
-  if ! (cd "$crashes" && "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -max_len=8192 -timeout=10 \
+  if ! (cd "$crashes" && "$build/tests/fuzz/fuzz_$target" -max_total_time="$seconds" -max_len=8192 -timeout="$timeout" \
           -rss_limit_mb=2048 -print_final_stats=1 "$work" "$here/tests/fuzz/corpus/$target" \
           >"$build/fuzz_$target.log" 2>&1); then
     echo "fuzz: $target FAILED; input and log: $crashes, $build/fuzz_$target.log" >&2
