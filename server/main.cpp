@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "vergence/app/application.hpp"
+#include "vergence/app/malloc_arenas.hpp"
 #include "vergence/app/rig_factory.hpp"
 #include "vergence/config/access_token.hpp"
 #include "vergence/config/config_loader.hpp"
@@ -105,6 +106,7 @@ void announceToken(const vergence::HttpConfig& http, const vergence::TokenOrigin
 }  // namespace
 
 int main(int argc, char** argv) {
+  vergence::app::limitMallocArenas();
   int exit_code = 0;
   const auto args = parseArguments(argc, argv, exit_code);
   if (!args) return exit_code;
