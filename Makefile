@@ -6,6 +6,10 @@ BUILD ?= build
 ASAN_BUILD ?= build-asan
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 300
+# The fuzz targets `make test` runs briefly: all but routes, which drives the whole server and so
+# needs the whole core built instrumented (some 20 minutes more on 2 cores from cold); `make fuzz`
+# runs it, and the normal build replays its corpus (fuzz_regression_routes).
+QUICK_FUZZ_TARGETS ?= maestro_reply config json_body router_path stream_query
 SOAK_SECONDS ?= 600
 JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
@@ -36,7 +40,7 @@ test: deps ## build with warnings as errors, run every test, a short fuzz run, t
 	cmake -S . -B $(BUILD) -DVERGENCE_WERROR=ON $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
-	FUZZ_BUILD=$(abspath $(FUZZ_BUILD)) JOBS=$(JOBS) bash scripts/fuzz.sh 10
+	FUZZ_BUILD=$(abspath $(FUZZ_BUILD)) JOBS=$(JOBS) FUZZ_TARGETS="$(QUICK_FUZZ_TARGETS)" bash scripts/fuzz.sh 10
 	$(MAKE) test-sanitize
 
 # The pure unit tests once more under AddressSanitizer and UndefinedBehaviorSanitizer.

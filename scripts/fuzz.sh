@@ -13,11 +13,15 @@ esac
 here=$(cd "$(dirname "$0")/.." && pwd)
 build="${FUZZ_BUILD:-$here/build-fuzz}"
 jobs="${JOBS:-$(nproc)}"
-targets=(maestro_reply config json_body router_path stream_query routes)
+# FUZZ_TARGETS (space-separated) picks some; `make test` leaves out routes, whose build
+# instruments the whole core (its corpus is replayed in ctest all the same).
+read -r -a targets <<<"${FUZZ_TARGETS:-maestro_reply config json_body router_path stream_query routes}"
+build_targets=()
+for target in "${targets[@]}"; do build_targets+=("fuzz_$target"); done
 
 CC=clang-14 CXX=clang++-14 cmake -S "$here" -B "$build" -DVERGENCE_FUZZ=ON -DVERGENCE_BUILD_BENCH=OFF \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
-cmake --build "$build" -j "$jobs" --target fuzz_targets
+cmake --build "$build" -j "$jobs" --target "${build_targets[@]}"
 
 status=0
 for target in "${targets[@]}"; do
