@@ -33,7 +33,7 @@ constexpr const char* kUsage =
     "                           [--samples N] [--distances LIST] [--max-frames N] [--read-frames "
     "N]\n"
     "                           [--out DIR] [--quiet] [--protocol depth|moving]\n"
-    "                           [--calibrate LIST] [--chessboard]\n"
+    "                           [--calibrate LIST] [--chessboard] [--latency LIST]\n"
     "  --config FILE     the simulated rig to run on (default: built-in defaults); sim.realtime "
     "is\n"
     "                    forced to false: the simulation is stepped, as fast as the machine "
@@ -55,6 +55,9 @@ constexpr const char* kUsage =
     "                    POST /api/calibration/samples and /solve do\n"
     "  --chessboard      before the known distances (or alone), each eye's lens from the\n"
     "                    simulated chessboard, as POST /api/calibration/procedures/chessboard\n"
+    "  --latency LIST    camera latencies in ms, e.g. 0,50,150: each run at each, the frames\n"
+    "                    stamped on arrival only and the latency not told to the loop (it\n"
+    "                    learns it from its moves); default: the configuration's cameras\n"
     "  --protocol moving issue 11's moving targets (figure-eight at 100 and 300 mm/s, a step from\n"
     "                    150 to 30 cm) for every automatic mode (or those --mode lists); writes\n"
     "                    moving.json, moving.csv and moving.md\n"
@@ -72,7 +75,30 @@ struct Arguments {
   std::string protocol = "depth";
   std::vector<double> calibrate_mm;  // known distances to calibrate from first
   bool chessboard = false;           // each eye's lens from the board first
+  // Camera latencies to run at (ms): arrival stamps only, the latency unknown to the loop
+  // unless cameras.latency_ms says it. Empty: the configuration's cameras as they are.
+  std::vector<double> latencies_ms;
 };
+
+// The configuration for one latency of --latency (nullopt: as configured), and its label.
+std::optional<double> latencyAt(const Arguments& args, std::size_t i) {
+  if (args.latencies_ms.empty()) return std::nullopt;
+  return args.latencies_ms[i];
+}
+
+void applyLatency(Config& config, std::optional<double> latency_ms) {
+  if (!latency_ms) return;
+  config.sim.latency_ms = *latency_ms;
+  config.sim.latency_frames = 0;
+  config.sim.stamp_exposure = false;
+}
+
+std::string latencyLabel(std::optional<double> latency_ms) {
+  if (!latency_ms) return "";
+  char text[48];
+  std::snprintf(text, sizeof text, ", %.0f ms arrival", *latency_ms);
+  return text;
+}
 
 std::vector<std::string> splitList(const std::string& text) {
   std::vector<std::string> items;
@@ -151,6 +177,10 @@ Arguments parseArguments(int argc, char** argv) {
       args.options.limits.read_frames = value == "0" ? 0 : wholeNumber(arg, value);
     } else if (arg == "--out") {
       args.out = value;
+    } else if (arg == "--latency") {
+      for (const std::string& item : splitList(value)) {
+        args.latencies_ms.push_back(item == "0" ? 0.0 : positiveNumber("--latency", item));
+      }
     } else if (arg == "--calibrate") {
       args.calibrate_mm.clear();
       for (const auto& item : splitList(value))
@@ -321,27 +351,33 @@ experiment::RunOutput runOne(const Config& config, const std::string& mode, cons
 int runMoving(const Config& base, const Arguments& args) {
   std::vector<experiment::MovingResult> results;
   const auto scenarios = experiment::movingScenarios();
-  for (const std::string& profile : args.profiles) {
-    for (const std::string& mode : args.modes) {
-      for (const auto& scenario : scenarios) {
-        Config config = base;
-        config.sim.profile = profile;
-        config.rig.baseline_mm = args.baselines_mm.front();
-        validateConfig(config);
-        const std::unique_ptr<rig::Rig> rig = app::makeRig(config);
-        rig::SimulationControl* simulation = rig->simulation();
-        if (simulation == nullptr)
-          throw std::runtime_error("vergence-experiment runs on the simulated rig only");
-        loop::ControlLoop loop(config, *rig, nullptr);
-        experiment::SteppedObserver observer(loop);
-        if (!args.quiet)
-          std::cerr << "moving target: " << mode << ", " << scenario.name << ", " << profile
-                    << std::endl;
-        experiment::MovingResult r =
-            experiment::runMovingScenario(loop, observer, *simulation, rig->clock(), mode, scenario,
-                                          {rig->cameras().width(), rig->cameras().height()});
-        if (args.profiles.size() > 1) r.mode += " (" + profile + ")";
-        results.push_back(r);
+  const std::size_t latencies = std::max<std::size_t>(1, args.latencies_ms.size());
+  for (std::size_t li = 0; li < latencies; ++li) {
+    const std::optional<double> latency = latencyAt(args, li);
+    for (const std::string& profile : args.profiles) {
+      for (const std::string& mode : args.modes) {
+        for (const auto& scenario : scenarios) {
+          Config config = base;
+          config.sim.profile = profile;
+          config.rig.baseline_mm = args.baselines_mm.front();
+          applyLatency(config, latency);
+          validateConfig(config);
+          const std::unique_ptr<rig::Rig> rig = app::makeRig(config);
+          rig::SimulationControl* simulation = rig->simulation();
+          if (simulation == nullptr)
+            throw std::runtime_error("vergence-experiment runs on the simulated rig only");
+          loop::ControlLoop loop(config, *rig, nullptr);
+          experiment::SteppedObserver observer(loop);
+          if (!args.quiet)
+            std::cerr << "moving target: " << mode << ", " << scenario.name << ", " << profile
+                      << std::endl;
+          experiment::MovingResult r =
+              experiment::runMovingScenario(loop, observer, *simulation, rig->clock(), mode,
+                                            scenario, {rig->cameras().width(), rig->cameras().height()});
+          if (args.profiles.size() > 1 || latency)
+            r.mode += " (" + profile + latencyLabel(latency) + ")";
+          results.push_back(r);
+        }
       }
     }
   }
@@ -387,30 +423,37 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const std::size_t total = args.modes.size() * args.baselines_mm.size() * args.profiles.size();
+  const std::size_t latencies = std::max<std::size_t>(1, args.latencies_ms.size());
+  const std::size_t total =
+      args.modes.size() * args.baselines_mm.size() * args.profiles.size() * latencies;
   std::vector<experiment::RunOutput> runs;
   bool all_complete = true;
   try {
-    for (const std::string& profile : args.profiles) {
-      for (double baseline : args.baselines_mm) {
-        for (const std::string& mode : args.modes) {
-          Config config = base;
-          config.sim.profile = profile;
-          config.rig.baseline_mm = baseline;
-          validateConfig(config);
-          char name[160];
-          std::snprintf(name, sizeof name, "%s, %.0f mm, %s (run %zu/%zu)", mode.c_str(), baseline,
-                        profile.c_str(), runs.size() + 1, total);
-          experiment::RunOutput run = runOne(config, mode, args, name);
-          std::cout << experiment::depthTable(run.summary);
-          if (!run.result.complete) {
-            std::cout << "ended early: " << run.result.error << "\n";
-            all_complete = false;
+    for (std::size_t li = 0; li < latencies; ++li) {
+      const std::optional<double> latency = latencyAt(args, li);
+      for (const std::string& profile : args.profiles) {
+        for (double baseline : args.baselines_mm) {
+          for (const std::string& mode : args.modes) {
+            Config config = base;
+            config.sim.profile = profile;
+            config.rig.baseline_mm = baseline;
+            applyLatency(config, latency);
+            validateConfig(config);
+            char name[160];
+            std::snprintf(name, sizeof name, "%s, %.0f mm, %s%s (run %zu/%zu)", mode.c_str(),
+                          baseline, profile.c_str(), latencyLabel(latency).c_str(), runs.size() + 1,
+                          total);
+            experiment::RunOutput run = runOne(config, mode, args, name);
+            std::cout << experiment::depthTable(run.summary);
+            if (!run.result.complete) {
+              std::cout << "ended early: " << run.result.error << "\n";
+              all_complete = false;
+            }
+            std::cout << std::endl;
+            if (!args.out.empty())
+              experiment::writeRunFiles(std::filesystem::path(args.out) / run.name, run);
+            runs.push_back(std::move(run));
           }
-          std::cout << std::endl;
-          if (!args.out.empty())
-            experiment::writeRunFiles(std::filesystem::path(args.out) / run.name, run);
-          runs.push_back(std::move(run));
         }
       }
     }
