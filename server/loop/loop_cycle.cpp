@@ -386,7 +386,12 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   measureDepth(faces, exposure);
   converged_ = control::facesOnTarget(faces, context_.cameras, config_.control.converge_tolerance_px);
   control::HeadState head{angles(), rig_.clock().now(), depth_mean_mm_};
-  if (auto command = controller_->update(faces, head)) apply(*command, faces);
+  // Only a controller that reads the images gets them (the search's grey images, not a copy).
+  const auto command = controller_->wantsImages()
+                           ? controller_->updateWithImages(faces, head,
+                                                           {{finder_.gray(0), finder_.gray(1)}})
+                           : controller_->update(faces, head);
+  if (command) apply(*command, faces);
   latency_ms_ = 1000.0 * std::max(0.0, rig_.clock().now() - frame.left.timestamp_s);
   {
     std::lock_guard lock(status_mutex_);

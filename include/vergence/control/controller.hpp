@@ -1,11 +1,13 @@
 // The controller interface: one stereo observation and the head's state in, servo targets
-// out. Manual, gradual and geometric modes implement it; the loop owns clamping, deadband
-// handling and settling (move_planner.hpp, settle_model.hpp).
+// out. Manual, gradual, geometric and fuzzy modes implement it; the loop owns clamping,
+// deadband handling and settling (move_planner.hpp, settle_model.hpp).
 #pragma once
 
 #include <array>
 #include <optional>
 #include <string>
+
+#include <opencv2/core.hpp>
 
 #include "vergence/control/control_context.hpp"
 #include "vergence/geometry/head_kinematics.hpp"
@@ -26,6 +28,12 @@ struct HeadState {
   std::optional<double> depth_mm;  // the latest depth reading, if any
 };
 
+// The frame's grey images (left, right; 8 bit, one channel), for a controller that reads the
+// images itself. Borrowed for one update: the buffers are reused by the next frame.
+struct EyeImages {
+  std::array<cv::Mat, 2> gray;
+};
+
 struct ControlCommand {
   geometry::HeadAngles angles;
   std::array<MovePolicy, 4> policy{MovePolicy::SendAsIs, MovePolicy::SendAsIs,
@@ -41,6 +49,16 @@ class Controller {
   // Called once per settled frame; nullopt holds the head still.
   virtual std::optional<ControlCommand> update(const vision::StereoFaces& faces,
                                                const HeadState& head) = 0;
+  // A controller that reads the images itself (fuzzy: the ZNCC of the eyes' central windows)
+  // says so, and the loop then calls the update below with the frame's grey images instead;
+  // for the other modes the loop hands over nothing and pays nothing.
+  virtual bool wantsImages() const { return false; }
+  virtual std::optional<ControlCommand> updateWithImages(const vision::StereoFaces& faces,
+                                                         const HeadState& head,
+                                                         const EyeImages& images) {
+    (void)images;
+    return update(faces, head);
+  }
   // Start again (after recenter or a mode change).
   virtual void reset() = 0;
   // One fixation on request (the seed's space key); false when the mode has none.

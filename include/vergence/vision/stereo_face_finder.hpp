@@ -47,6 +47,8 @@ class StereoFaceFinder {
   void shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px);
   void reset();
   bool tracking(int eye) const { return trackers_[eye].tracking(); }
+  // The last frame's grey image of an eye, as the search saw it; valid until the next find().
+  const cv::Mat& gray(int eye) const { return gray_[eye]; }
   rig::FailureRecord failures() const { return failures_->snapshot(); }
 
  private:
