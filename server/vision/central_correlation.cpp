@@ -21,10 +21,31 @@ bool inside(const cv::Rect& r, const cv::Mat& image) {
   return (r & cv::Rect(0, 0, image.cols, image.rows)) == r;
 }
 
+// The band-passed part of `image` inside `r`, as floats; the blur reads the pixels around `r`
+// where the image has them, so that the window's edges are not the image's.
+cv::Mat bandPassed(const cv::Mat& image, const cv::Rect& r, const CentralCorrelationParams& p) {
+  if (p.band_coarse_px <= 0) {
+    cv::Mat raw;
+    image(r).convertTo(raw, CV_32F);
+    return raw;
+  }
+  const int margin = static_cast<int>(std::ceil(3 * p.band_coarse_px));
+  const cv::Rect padded =
+      cv::Rect(r.x - margin, r.y - margin, r.width + 2 * margin, r.height + 2 * margin) &
+      cv::Rect(0, 0, image.cols, image.rows);
+  cv::Mat source;
+  image(padded).convertTo(source, CV_32F);
+  cv::Mat fine, coarse;
+  cv::GaussianBlur(source, fine, cv::Size(0, 0), std::max(0.3, p.band_fine_px));
+  cv::GaussianBlur(source, coarse, cv::Size(0, 0), p.band_coarse_px);
+  const cv::Mat band = fine - coarse;
+  return band(r - padded.tl()).clone();
+}
+
 }  // namespace
 
 double zncc(const cv::Mat& a, const cv::Mat& b) {
-  CV_Assert(a.size() == b.size() && a.type() == CV_8UC1 && b.type() == CV_8UC1);
+  CV_Assert(a.size() == b.size() && a.channels() == 1 && b.channels() == 1);
   cv::Mat fa, fb;
   a.convertTo(fa, CV_64F);
   b.convertTo(fb, CV_64F);
@@ -42,10 +63,12 @@ std::optional<CentralCorrelation> correlateCentres(const cv::Mat& left_gray,
   const cv::Rect left_window = squareAbout(left_centre, params.window_px);
   const cv::Rect right_window = squareAbout(right_centre, params.window_px);
   if (!inside(left_window, left_gray) || !inside(right_window, right_gray)) return std::nullopt;
-  const cv::Mat tmpl = left_gray(left_window);
   cv::Scalar mean, deviation;
-  cv::meanStdDev(tmpl, mean, deviation);
+  cv::meanStdDev(left_gray(left_window), mean, deviation);
   if (deviation[0] < params.min_texture) return std::nullopt;
+  const cv::Mat tmpl = bandPassed(left_gray, left_window, params);
+  cv::meanStdDev(tmpl, mean, deviation);
+  if (deviation[0] < 1e-3) return std::nullopt;  // shading and nothing else: no texture in band
 
   // The search, cut to the image; `zero` is the column of the unshifted window.
   const cv::Rect wanted(right_window.x - params.max_shift_px, right_window.y - params.vertical_px,
@@ -53,7 +76,7 @@ std::optional<CentralCorrelation> correlateCentres(const cv::Mat& left_gray,
                         params.window_px + 2 * params.vertical_px);
   const cv::Rect search = wanted & cv::Rect(0, 0, right_gray.cols, right_gray.rows);
   cv::Mat response;
-  cv::matchTemplate(right_gray(search), tmpl, response, cv::TM_CCOEFF_NORMED);
+  cv::matchTemplate(bandPassed(right_gray, search, params), tmpl, response, cv::TM_CCOEFF_NORMED);
   const int zero = right_window.x - search.x;
   // The profile along the shift: each column's best row.
   cv::Mat profile;

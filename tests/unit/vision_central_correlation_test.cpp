@@ -81,11 +81,33 @@ TEST(CentralCorrelation, AtZeroShiftItIsTheZnccOfTheTwoCentralWindows) {
   const cv::Mat right = shifted(left, 1.5);
   CentralCorrelationParams params;
   params.vertical_px = 0;
+  params.band_coarse_px = 0;  // raw grey levels: equation 2.1 as it stands
   const auto c = correlateCentres(left, kCentre, right, kCentre, params);
   ASSERT_TRUE(c);
   const cv::Rect window(296, 216, 48, 48);
   EXPECT_NEAR(c->zncc, zncc(left(window), right(window)), 1e-4);
   EXPECT_LT(c->zncc, 0.99);  // a pixel and a half apart is not a match
+}
+
+// Shading across the scene (a near face's cheeks and brow) plus fine texture: windows 100 px
+// apart share the shading's slope, and raw grey levels call them alike. The band does not.
+TEST(CentralCorrelation, ShadingAloneDoesNotMakeDistantWindowsAlike) {
+  cv::Mat ramp(480, 640, CV_32F);
+  for (int y = 0; y < ramp.rows; ++y)
+    for (int x = 0; x < ramp.cols; ++x) ramp.at<float>(y, x) = 0.35f * x + 0.3f * y;
+  cv::Mat fine;
+  texture({640, 480}, 12).convertTo(fine, CV_32F, 12.0 / 255.0);
+  cv::Mat left;
+  cv::Mat(ramp + fine).convertTo(left, CV_8UC1);
+  const cv::Mat right = shifted(left, -100);
+  CentralCorrelationParams raw;
+  raw.band_coarse_px = 0;
+  const auto unfiltered = correlateCentres(left, kCentre, right, kCentre, raw);
+  const auto band = correlateCentres(left, kCentre, right, kCentre);
+  ASSERT_TRUE(unfiltered && band);
+  EXPECT_GT(unfiltered->zncc, 0.7);
+  EXPECT_LT(std::abs(band->zncc), 0.3);
+  EXPECT_NEAR(band->peak_shift_px, -100, 0.3);
 }
 
 TEST(CentralCorrelation, AVerticalOffsetBetweenTheEyesIsNotDissimilarity) {

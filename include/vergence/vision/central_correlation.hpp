@@ -1,6 +1,12 @@
 // How alike the two eyes' central windows are (zero-mean normalised cross-correlation, the
 // seed's equation 2.1), and along which horizontal shift they would be most alike: the
 // similarity the fuzzy vergence controller reads, and the side on which its match lies.
+//
+// The images are band-passed first (a difference of two Gaussian blurs). On raw grey levels
+// the shading across a near face made windows 130 px apart correlate at 0.73, "high" for the
+// rule base, and the eyes crept a twentieth of a degree a frame towards a match 17 degrees
+// away; the band keeps the texture that moves with disparity and drops the shading that
+// does not.
 #pragma once
 
 #include <optional>
@@ -9,8 +15,8 @@
 
 namespace vergence::vision {
 
-// ZNCC of two grey windows of one size: 1 identical up to brightness and contrast, -1
-// inverted, about 0 unrelated; 0 when either has no texture at all.
+// ZNCC of two single-channel windows of one size: 1 identical up to brightness and contrast,
+// -1 inverted, about 0 unrelated; 0 when either has no texture at all.
 double zncc(const cv::Mat& a, const cv::Mat& b);
 
 struct CentralCorrelationParams {
@@ -19,6 +25,9 @@ struct CentralCorrelationParams {
   int vertical_px = 4;     // rows either way: a vertical offset between the eyes is beyond
                            // every vergence joint, and must not read as dissimilarity
   double min_texture = 2;  // grey levels of standard deviation below which a window is flat
+  // The band: blurred by the first, minus blurred by the second (pixels); 0 for raw images.
+  double band_fine_px = 1.0;
+  double band_coarse_px = 4.0;
 };
 
 struct CentralCorrelation {
