@@ -73,8 +73,8 @@ FuzzyVergence FuzzyController::vergence(const EyeImages& images, const vision::S
     return out;
   }
   const vision::CentralCorrelation& c = *out.correlation;
-  out.fuzzy_deg = fuzzy::vergenceStepDeg(c.zncc, out.gaze_depth_mm);
   if (c.peak < kMinPeak || !c.peak_inside) {
+    out.fuzzy_deg = fuzzy::vergenceStepDeg(c.zncc, out.gaze_depth_mm);
     out.step_deg = out.fuzzy_deg;
     out.direction = "rules";
     return out;
@@ -88,7 +88,8 @@ FuzzyVergence FuzzyController::vergence(const EyeImages& images, const vision::S
   const double fx = 0.5 * (context_.camera(geometry::Eye::Left).fx() +
                            context_.camera(geometry::Eye::Right).fx());
   const double match_deg = -std::atan(c.peak_shift_px / fx) * kDegPerRad;
-  double magnitude = std::min(std::abs(out.fuzzy_deg), std::abs(match_deg));
+  out.fuzzy_deg = fuzzy::vergenceStepSizeDeg(c.zncc, out.gaze_depth_mm);
+  double magnitude = std::min(out.fuzzy_deg, std::abs(match_deg));
   // Near the match the rules answer "zero" for a window still a pixel off: at least a servo
   // quantum per eye, so that the last pixel closes too.
   magnitude = std::max(magnitude, std::min(std::abs(match_deg), 2 * context_.servoStepDeg()));

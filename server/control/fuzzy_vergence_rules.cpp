@@ -9,6 +9,12 @@ namespace {
 
 using Open = GaussianSet::Open;
 
+Step sizeOf(Step step) {
+  if (step == Step::DivergeMuch) return Step::VergeMuch;
+  if (step == Step::Diverge) return Step::Verge;
+  return step;
+}
+
 }  // namespace
 
 const std::array<GaussianSet, 5>& similaritySets() {
@@ -56,14 +62,15 @@ Step rule(Distance distance, Similarity similarity) {
   return table[static_cast<int>(distance)][static_cast<int>(similarity)];
 }
 
-std::vector<FiredSet> fireRules(double zncc, double gaze_depth_mm) {
+std::vector<FiredSet> fireRules(double zncc, double gaze_depth_mm, bool folded) {
   std::vector<FiredSet> fired;
   fired.reserve(25);
   for (int d = 0; d < 5; ++d) {
     const double distance = distanceSets()[d].degree(gaze_depth_mm);
     for (int s = 0; s < 5; ++s) {
       const double truth = std::min(distance, similaritySets()[s].degree(zncc));
-      const Step step = rule(static_cast<Distance>(d), static_cast<Similarity>(s));
+      Step step = rule(static_cast<Distance>(d), static_cast<Similarity>(s));
+      if (folded) step = sizeOf(step);
       fired.push_back({stepSets()[static_cast<int>(step)], truth});
     }
   }
@@ -72,6 +79,10 @@ std::vector<FiredSet> fireRules(double zncc, double gaze_depth_mm) {
 
 double vergenceStepDeg(double zncc, double gaze_depth_mm) {
   return centroid(fireRules(zncc, gaze_depth_mm), -kStepUniverseDeg, kStepUniverseDeg);
+}
+
+double vergenceStepSizeDeg(double zncc, double gaze_depth_mm) {
+  return centroid(fireRules(zncc, gaze_depth_mm, true), -kStepUniverseDeg, kStepUniverseDeg);
 }
 
 }  // namespace vergence::control::fuzzy

@@ -27,7 +27,7 @@ void report(double distance, const FixationResult& r) {
 }
 
 // Each distance from the one before: diverging from 30 cm out to 150 cm, then verging from
-// 150 cm to 20 cm and 15 cm. Measured on the ideal head: 9-73 frames, depth within 1.1 mm,
+// 150 cm to 20 cm and 15 cm. Measured on the ideal head: 9-21 frames, depth within 0.8 mm,
 // the point of gaze within 1.8 mm (0.2 %). A controller that stopped a pixel of disparity short
 // would leave the gaze 1.5 % off at 100 cm and 3.6 % at 150 cm.
 TEST(LoopFuzzy, ConvergesOnAStillFaceAtSeveralDistances) {
@@ -38,7 +38,7 @@ TEST(LoopFuzzy, ConvergesOnAStillFaceAtSeveralDistances) {
     report(distance, r);
     ASSERT_TRUE(r.converged) << distance << ": " << r.failure;
     EXPECT_TRUE(r.on_target) << distance;
-    EXPECT_LE(r.frames, 150) << distance;
+    EXPECT_LE(r.frames, 60) << distance;
     ASSERT_TRUE(r.depth_mm && r.seed_depth_mm);
     EXPECT_NEAR(*r.depth_mm, distance, 0.005 * distance);
     // The gaze is the fuzzy controller's own doing: the vergence angles alone (equation 2.2).

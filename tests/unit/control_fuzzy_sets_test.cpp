@@ -126,5 +126,20 @@ TEST(FuzzyVergenceRules, TheStepShrinksToAlmostNothingAsTheWindowsBecomeAlike) {
   }
 }
 
+TEST(FuzzyVergenceRules, TheFoldedSizeAddsWhatTheSignedStepCancels) {
+  // Where the rows agree (very far: every rule verges or holds) the size is the step itself.
+  EXPECT_NEAR(vergenceStepSizeDeg(0.3, 3000), vergenceStepDeg(0.3, 3000), 1e-9);
+  // Mirrored output sets: a rule's moment keeps its size, so the folded centroid is never
+  // smaller than the signed one's size, and where average and far overlap it is much larger.
+  for (double zncc : {0.0, 0.3, 0.55, 0.75, 0.9}) {
+    for (double depth : {150.0, 350.0, 500.0, 800.0, 1500.0}) {
+      EXPECT_GE(vergenceStepSizeDeg(zncc, depth), std::abs(vergenceStepDeg(zncc, depth)) - 1e-9)
+          << zncc << " " << depth;
+    }
+  }
+  EXPECT_LT(std::abs(vergenceStepDeg(0.73, 550)), 0.5);
+  EXPECT_GT(vergenceStepSizeDeg(0.73, 550), 0.8);
+}
+
 }  // namespace
 }  // namespace vergence::control::fuzzy

@@ -84,9 +84,10 @@ TEST(FuzzyController, TheStepIsTheFuzzySystemsWhenThatIsShortOfTheMatch) {
   const FuzzyVergence v = controller.vergence(pairWithDisparity(-150), {}, {kVerged, 0, std::nullopt});
   ASSERT_TRUE(v.correlation);
   EXPECT_EQ(v.direction, "match");
-  EXPECT_NEAR(v.fuzzy_deg, fuzzy::vergenceStepDeg(v.correlation->zncc, v.gaze_depth_mm), 1e-12);
-  ASSERT_LT(std::abs(v.fuzzy_deg), matchDeg(c, 150));
-  EXPECT_NEAR(v.step_deg, std::abs(v.fuzzy_deg), 1e-12);
+  EXPECT_NEAR(v.fuzzy_deg, fuzzy::vergenceStepSizeDeg(v.correlation->zncc, v.gaze_depth_mm),
+              1e-12);
+  ASSERT_LT(v.fuzzy_deg, matchDeg(c, 150));
+  EXPECT_NEAR(v.step_deg, v.fuzzy_deg, 1e-12);
 }
 
 TEST(FuzzyController, RepeatedStepsCloseTheDisparityFromEitherSide) {

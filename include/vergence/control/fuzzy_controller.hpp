@@ -12,8 +12,9 @@
 // the depth of the gaze alone (diverge when near, verge when far), which drives the gaze to the
 // boundary of "average" and "far" and never onto a face at 30 cm. ZNCC at zero shift cannot
 // tell the sign; the same correlation along the horizontal shift can: the step goes towards
-// the side where the windows match, by the fuzzy system's magnitude, never past that match.
-// When the profile has no clear peak, the rule base's own direction stands.
+// the side where the windows match, by the size the fuzzy system gives (its rules taken by
+// size: fuzzy_vergence_rules.hpp), never past that match. When the profile has no clear peak,
+// the rule base's own direction stands.
 #pragma once
 
 #include <optional>
@@ -26,7 +27,7 @@ namespace vergence::control {
 
 struct FuzzyVergence {
   double step_deg = 0;        // change of the total vergence (left + right), positive verging
-  double fuzzy_deg = 0;       // the fuzzy system's own output
+  double fuzzy_deg = 0;       // the fuzzy system's output: signed ("rules"), else its size
   double gaze_depth_mm = 0;   // its depth input
   std::optional<vision::CentralCorrelation> correlation;  // its ZNCC input, and the profile
   std::string direction;      // "match", "rules" (no clear peak), "hold" or "flat"

@@ -27,10 +27,16 @@ inline constexpr double kStepUniverseDeg = 12.0;  // the output is defined on +-
 Step rule(Distance distance, Similarity similarity);
 
 // Every rule fired with the minimum of its two input degrees (25 rules, some with 0 truth).
-std::vector<FiredSet> fireRules(double zncc, double gaze_depth_mm);
+// `folded`: each rule's output taken by its size only (diverge much as verge much, diverge as
+// verge), for a caller that knows the direction from elsewhere.
+std::vector<FiredSet> fireRules(double zncc, double gaze_depth_mm, bool folded = false);
 
 // The defuzzified step (degrees of total vergence, positive verging): the centroid of the
-// summed, clipped output sets.
+// summed, clipped output sets, as the published controller has it.
 double vergenceStepDeg(double zncc, double gaze_depth_mm);
+// Its size alone, from the folded rules (0 or more). Where two rows overlap and disagree in
+// direction ("average, average" diverges, "far, high" verges) the signed centroid cancels them
+// out; a caller that takes the direction from the images wants their sizes to add up instead.
+double vergenceStepSizeDeg(double zncc, double gaze_depth_mm);
 
 }  // namespace vergence::control::fuzzy
