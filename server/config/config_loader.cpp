@@ -233,8 +233,12 @@ void readServos(JsonReader r, ServosConfig& servos) {
 void readControl(JsonReader r, ControlConfig& c) {
   r.string("mode", c.mode);
   bool known = false;
-  for (const auto& m : kModes) known = known || m == c.mode;
-  if (!known) r.fail("mode", "\"" + c.mode + "\" is not one of gradual, geometric, manual");
+  std::string modes;
+  for (const auto& m : kModes) {
+    known = known || m == c.mode;
+    modes += (modes.empty() ? "" : ", ") + m;
+  }
+  if (!known) r.fail("mode", "\"" + c.mode + "\" is not one of " + modes);
   if (int i = r.choice("geometric_trigger", kTriggers); i >= 0) c.geometric_trigger = static_cast<GeometricTrigger>(i);
   r.number("gradual_gain_qus_per_px", c.gradual_gain_qus_per_px, 0.001, 100);
   r.number("converge_tolerance_px", c.converge_tolerance_px, 0.05, 100);
