@@ -190,6 +190,15 @@ function lookAtClick(eye, event) {
 
 // ---- building the page ----
 
+// What each mode does, on its button's tooltip (the server may offer more modes than these).
+const MODE_HINTS = {
+  geometric: 'triangulate the face and turn every joint onto it at once (the seed\'s Algorithm 2)',
+  gradual: 'small steps from the face\'s pixel offset in each eye (the seed\'s equation 3.2)',
+  fuzzy: 'vergence from the ZNCC of the eyes\' central windows (Kyriakoulis and Gasteratos); ' +
+    'pan and tilt follow a face when one is seen',
+  manual: 'the head moves only when told: jog keys, a click on a view',
+};
+
 function buildModes(modes) {
   const box = $('modes');
   if (box.dataset.modes === modes.join(',')) return;
@@ -199,6 +208,7 @@ function buildModes(modes) {
     const b = document.createElement('button');
     b.textContent = mode;
     b.dataset.mode = mode;
+    if (MODE_HINTS[mode]) b.title = MODE_HINTS[mode];
     b.addEventListener('click', () => setMode(mode));
     box.appendChild(b);
   }
