@@ -4,8 +4,13 @@
 
 #include <cstdio>
 
+#include <opencv2/imgproc.hpp>
+
 #include "loop_test_support.hpp"
+#include "vergence/control/move_planner.hpp"
 #include "vergence/experiment/fixation.hpp"
+#include "vergence/geometry/triangulation.hpp"
+#include "vergence/vision/central_correlation.hpp"
 
 namespace vergence::loop {
 namespace {
@@ -61,6 +66,51 @@ TEST(LoopFuzzy, ConvergesOnTheSeedLikeHeadToo) {
     ASSERT_TRUE(r.converged) << distance << ": " << r.failure;
     EXPECT_TRUE(r.on_target) << distance;
   }
+}
+
+// The newest processed frame, as the loop published it.
+struct LastFrame final : FrameSink {
+  void publish(const rig::StereoFrame& frame, const Annotations& annotations) override {
+    if (annotations.processed) last = frame;
+  }
+  std::optional<rig::StereoFrame> last;
+};
+
+cv::Mat grey(const cv::Mat& bgr) {
+  cv::Mat out;
+  cv::cvtColor(bgr, out, cv::COLOR_BGR2GRAY);
+  return out;
+}
+
+// No face anywhere in view: the neck holds (no sweep) and the eyes verge from parallel onto the
+// room at the image centre, until the central windows match (measured: the wall 3.5 m ahead,
+// gaze 3468 mm, the match at -0.2 px).
+TEST(LoopFuzzy, WithoutAFaceTheEyesVergeOnWhateverIsAtTheCentre) {
+  Config config = steppedConfig(100, "fuzzy");
+  config.sim.target.position_mm = {3000, 0, 1000};  // 72 degrees to the side: out of both views
+  // Nor any false face in the room's clutter, which the neck would follow (and a full-frame
+  // search of every frame would take a minute): only faces taller than the image count.
+  config.detector.min_size_px = 600;
+  LastFrame sink;
+  auto rig = sim::makeSimulatedRig(config);
+  ControlLoop loop(config, *rig, &sink);
+  for (int i = 0; i < 90; ++i) loop.step(1.0);
+  const LoopStatus s = loop.status();
+  EXPECT_FALSE(s.faces[0] || s.faces[1]);
+  const rig::JointPositions neutral = control::neutralPositions(config.servos);
+  EXPECT_EQ(s.servos[0].position_qus, neutral[0]);  // pan
+  EXPECT_EQ(s.servos[1].position_qus, neutral[1]);  // tilt
+  const auto gaze = geometry::seedDepthFromVergence(config.rig.baseline_mm,
+                                                    s.servos[2].angle_deg, s.servos[3].angle_deg);
+  ASSERT_TRUE(gaze) << "the eyes are still parallel";
+  ASSERT_TRUE(sink.last);
+  const auto c = vision::correlateCentres(grey(sink.last->left.image), {320, 240},
+                                          grey(sink.last->right.image), {320, 240});
+  ASSERT_TRUE(c);
+  std::printf("no face: gaze %.0f mm, central windows zncc %.3f, match at %.2f px\n", *gaze,
+              c->zncc, c->peak_shift_px);
+  EXPECT_LE(std::abs(c->peak_shift_px), 1.0);
+  EXPECT_GT(c->zncc, 0.8);
 }
 
 }  // namespace
