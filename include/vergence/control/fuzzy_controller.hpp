@@ -26,11 +26,11 @@
 namespace vergence::control {
 
 struct FuzzyVergence {
-  double step_deg = 0;        // change of the total vergence (left + right), positive verging
-  double fuzzy_deg = 0;       // the fuzzy system's output: signed ("rules"), else its size
-  double gaze_depth_mm = 0;   // its depth input
+  double step_deg = 0;       // change of the total vergence (left + right), positive verging
+  double fuzzy_deg = 0;      // the fuzzy system's output: signed ("rules"), else its size
+  double gaze_depth_mm = 0;  // its depth input
   std::optional<vision::CentralCorrelation> correlation;  // its ZNCC input, and the profile
-  std::string direction;      // "match", "rules" (no clear peak), "hold" or "flat"
+  std::string direction;  // "match", "rules" (no clear peak), "hold" or "flat"
 };
 
 class FuzzyController final : public Controller {

@@ -31,8 +31,8 @@ struct CentralCorrelationParams {
 };
 
 struct CentralCorrelation {
-  double zncc = 0;          // at zero horizontal shift (best of the rows): the seed's input
-  double peak = 0;          // the best ZNCC over all shifts
+  double zncc = 0;  // at zero horizontal shift (best of the rows): the seed's input
+  double peak = 0;  // the best ZNCC over all shifts
   // Where the left window's content lies in the right image, right minus left, sub-pixel.
   // Negative: the content is nearer than the point of gaze (the eyes must verge); positive:
   // farther (they must diverge).
