@@ -149,8 +149,10 @@ def long_lived_session(port, path, kind, seconds, stall_s, tally, stop):
                 return
             seen += (tail + chunk).count(marker)
             tail = chunk[-len(marker):]
-        if seen == 0 and seconds >= 2:
-            tally.fail(f"{path}: no {kind} part in {seconds:.1f} s")
+        # Read for as long as it really did: the soak's end stops a session that has just begun.
+        read_s = time.monotonic() - (end - seconds)
+        if seen == 0 and read_s >= 2:
+            tally.fail(f"{path}: no {kind} part in {read_s:.1f} s")
     finally:
         sock.close()
         tally.opened(kind, -1)
