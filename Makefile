@@ -68,13 +68,19 @@ soak: ## the server soaked with clients coming and going for SOAK_SECONDS (600):
 
 # The seed's depth protocol in full (18 distances x 5 samples; geometric and gradual; 100 and
 # 250 mm; the ideal and the seed-like simulated head) and issue 11's moving targets for every
-# automatic mode; tables on stdout, CSV, JSON and SVG under $(BUILD)/experiments/.
+# automatic mode, then both again on cameras 0, 50 and 150 ms late that stamp only arrivals (the
+# loop learns the latency); tables on stdout, CSV, JSON and SVG under $(BUILD)/experiments/.
 EXPERIMENT_CONFIG ?= config/seed-100mm.json
 experiment: build ## the depth experiment and the moving targets in full, in BUILD/experiments/
 	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --mode geometric,gradual \
 	  --baseline 100,250 --profile ideal,seed-like --samples 5 --out $(BUILD)/experiments/depth
 	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --protocol moving \
 	  --profile ideal,seed-like --out $(BUILD)/experiments/moving
+	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --protocol moving \
+	  --profile seed-like --latency 0,50,150 --out $(BUILD)/experiments/moving-latency
+	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --mode geometric,gradual \
+	  --profile seed-like --latency 0,50,150 --distances 30,60,100,150 --samples 2 \
+	  --calibrate 30,60,100,150 --out $(BUILD)/experiments/depth-latency
 
 # The container image (docker/Dockerfile) with Docker, or podman when no Docker daemon answers.
 image: ## build the container image vergence:latest (docker or podman)
