@@ -1,4 +1,4 @@
-// MJPEG over HTTP read part by part: headers kept, stamps mapped, JPEG decoded.
+// MJPEG over HTTP read part by part: headers kept, stamps mapped, JPEG decoded and kept.
 #include "vergence/rig/mjpeg_http_camera.hpp"
 
 #include <httplib.h>
@@ -11,6 +11,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string_view>
+
+#include "vergence/rig/jpeg_tables.hpp"
 
 namespace vergence::rig {
 
@@ -144,7 +146,7 @@ bool MjpegHttpCamera::readStream(const std::stop_token& stop) {
     return !stop.stop_requested();
   };
   const auto on_part = [&](MultipartPart&& part) {
-    onPart(part);
+    onPart(std::move(part));
     delivered = true;
   };
   const auto on_bytes = [&](const char* data, std::size_t size) {
@@ -165,7 +167,7 @@ bool MjpegHttpCamera::readStream(const std::stop_token& stop) {
   return delivered;
 }
 
-void MjpegHttpCamera::onPart(const MultipartPart& part) {
+void MjpegHttpCamera::onPart(MultipartPart&& part) {
   const double arrival = clock_.now();
   cv::Mat image;
   try {
@@ -177,11 +179,15 @@ void MjpegHttpCamera::onPart(const MultipartPart& part) {
     if (!state_.ok) state_.error = request_.source + ": a part is not a usable JPEG: " + e.what();
     return;
   }
-  // The camera model is built for the configured size; another size is scaled to it.
-  if (image.cols != request_.width || image.rows != request_.height) {
-    cv::resize(image, image, cv::Size(request_.width, request_.height), 0, 0, cv::INTER_AREA);
-  }
   Frame frame;
+  // The part itself goes on with its image (recordings store it untouched) when it is what
+  // the image shows: not once the image is scaled, nor without its own Huffman tables.
+  const bool configured_size = image.cols == request_.width && image.rows == request_.height;
+  if (configured_size && jpegHasHuffmanTables(part.body.data(), part.body.size()))
+    frame.encoded = std::make_shared<const std::vector<std::uint8_t>>(std::move(part.body));
+  // The camera model is built for the configured size; another size is scaled to it.
+  if (!configured_size)
+    cv::resize(image, image, cv::Size(request_.width, request_.height), 0, 0, cv::INTER_AREA);
   frame.image = std::move(image);
   frame.arrival_s = arrival;
   std::string detail = kNoStampDetail;

@@ -1,6 +1,7 @@
 // An IP camera's MJPEG over HTTP read part by part: a loopback server sends parts with or
 // without X-Timestamp (on our wall clock, or on a camera clock of its own), and each frame's
-// exposure estimate follows the stamp and the camera's latency; bad streams are named.
+// exposure estimate follows the stamp and the camera's latency; bad streams are named; a
+// recording keeps the parts' bytes as they were served.
 #include <gtest/gtest.h>
 #include <httplib.h>
 
@@ -14,9 +15,12 @@
 #include <thread>
 #include <vector>
 
+#include "unit/recording_test_support.hpp"
+#include "vergence/record/recorder.hpp"
 #include "vergence/rig/camera_source.hpp"
 #include "vergence/rig/clock.hpp"
 #include "vergence/rig/mjpeg_http_camera.hpp"
+#include "vergence/rig/recording.hpp"
 
 namespace vergence::rig {
 namespace {
@@ -66,6 +70,11 @@ class FakeIpCamera {
     std::lock_guard lock(mutex_);
     return sent_.at(static_cast<std::size_t>(index));
   }
+  // The JPEG bytes part `index` carried (the same for every round of the parts).
+  std::vector<std::uint8_t> jpegOf(int index) {
+    std::lock_guard lock(mutex_);
+    return served_.at(static_cast<std::size_t>(index));
+  }
 
  private:
   bool sendPart(httplib::DataSink& sink) {
@@ -84,6 +93,10 @@ class FakeIpCamera {
     }
     std::vector<std::uint8_t> jpeg;
     cv::imencode(".jpg", cv::Mat(48, 64, CV_8UC3, cv::Scalar::all(20 * index + 10)), jpeg);
+    {
+      std::lock_guard lock(mutex_);
+      served_[static_cast<std::size_t>(index)] = jpeg;
+    }
     char header[160];
     int n = 0;
     if (stamps_ == Stamps::None) {
@@ -109,6 +122,7 @@ class FakeIpCamera {
   std::mutex mutex_;
   std::uint64_t count_ = 0;
   std::array<double, 12> sent_{};
+  std::array<std::vector<std::uint8_t>, 12> served_;
   std::jthread thread_;
 };
 
@@ -178,6 +192,7 @@ TEST(CaptureMjpegHttp, PartsWithoutAStampAreTakenOnArrivalMinusTheLatency) {
   EXPECT_DOUBLE_EQ(frame->timestamp_s, frame->arrival_s);
   EXPECT_DOUBLE_EQ(frame->timing_uncertainty_s, kUnknownArrivalLatencyUncertaintyS);
   EXPECT_EQ(frame->image.size(), cv::Size(32, 24));  // scaled to the configured size
+  EXPECT_FALSE(frame->encoded) << "a scaled image is not the part's JPEG any more";
   camera->setLatencyS(0.15);
   const std::uint64_t set_after = frame->sequence + 1;  // one may already be waiting
   ASSERT_TRUE(eventually([&] {
@@ -223,6 +238,53 @@ TEST(CaptureMjpegHttp, WhatIsNotAnMjpegStreamIsNamedAndRetried) {
       << page_state.error;
   EXPECT_NE(missing->state().error.find("HTTP 404"), std::string::npos) << missing->state().error;
   EXPECT_FALSE(page->newerThan(0, 0.05));
+}
+
+// The issue: recordings keep the JPEG bytes when the source gave JPEG. Each recorded frame of
+// both eyes must be byte for byte the part the IP camera served, not the decoded image
+// encoded again.
+TEST(CaptureMjpegHttp, ARecordingKeepsThePartsAsServed) {
+  FakeIpCamera left_ip(Stamps::None), right_ip(Stamps::WallClockLate);
+  SteadyClock clock;
+  auto left = makeCameraSource({left_ip.url(), 64, 48, 30, {}}, clock);
+  auto right = makeCameraSource({right_ip.url(), 64, 48, 30, {}}, clock);
+  testing::TempDir dir;
+  RecordingsConfig limits;
+  limits.queue_frames = 60;
+  record::Recorder recorder(limits, (dir.path() / "recordings").string(), 64, 48);
+  const record::StartOutcome started = recorder.start({});
+  ASSERT_EQ(started.code, record::StartOutcome::Code::Started) << started.detail;
+
+  constexpr int kFrames = 6;
+  std::vector<std::array<std::vector<std::uint8_t>, 2>> served;
+  std::uint64_t last_left = 0, last_right = 0;
+  for (int n = 0; n < kFrames; ++n) {
+    StereoFrame pair;
+    auto l = left->newerThan(last_left, 10.0);
+    auto r = right->newerThan(last_right, 10.0);
+    ASSERT_TRUE(l && r) << left->state().error << " / " << right->state().error;
+    last_left = l->sequence;
+    last_right = r->sequence;
+    EXPECT_TRUE(l->encoded && r->encoded) << "frame " << n << " lost its part's bytes";
+    served.push_back({left_ip.jpegOf(partIndex(*l)), right_ip.jpegOf(partIndex(*r))});
+    pair.left = std::move(*l);
+    pair.right = std::move(*r);
+    loop::Annotations annotations;
+    annotations.frame = static_cast<std::uint64_t>(n + 1);
+    recorder.publish(pair, annotations);
+  }
+  const auto done = recorder.stop();
+  ASSERT_TRUE(done);
+  EXPECT_EQ(done->frames, static_cast<std::uint64_t>(kFrames)) << done->stopped_because;
+
+  const auto recording = Recording::open(started.info.folder);
+  ASSERT_EQ(recording->frames().size(), static_cast<std::size_t>(kFrames));
+  for (std::size_t i = 0; i < served.size(); ++i) {
+    for (int eye = 0; eye < 2; ++eye) {
+      EXPECT_EQ(*recording->readJpeg(eye, i), served[i][static_cast<std::size_t>(eye)])
+          << "frame " << i << ", eye " << eye << ": not the bytes the camera served";
+    }
+  }
 }
 
 TEST(CaptureMjpegHttp, OtherSourcesStayWithOpenCv) {

@@ -2,7 +2,8 @@
 // cameras serve it), read part by part with cpp-httplib rather than through OpenCV's FFmpeg
 // reader, which hides the part headers and buffers. Each part's X-Timestamp, when given, is
 // taken onto the rig's clock (StampMapper) and the camera's latency applied beyond it; a part
-// without one is stamped on arrival minus the latency. JPEG decoded by TurboJPEG. A stream
+// without one is stamped on arrival minus the latency. JPEG decoded by TurboJPEG, and the
+// part's bytes kept in the frame so a recording stores them as the camera sent them. A stream
 // that fails or ends is reported and reconnected with backoff.
 #pragma once
 
@@ -60,7 +61,7 @@ class MjpegHttpCamera final : public CameraSource {
   void reconnect(std::stop_token stop);
   // One connection, read until it fails, ends or a stop is asked; true if it gave a frame.
   bool readStream(const std::stop_token& stop);
-  void onPart(const MultipartPart& part);
+  void onPart(MultipartPart&& part);
   void failed(const std::string& why);
 
   CameraRequest request_;

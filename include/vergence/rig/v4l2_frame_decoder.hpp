@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "vergence/rig/jpeg_decoder.hpp"
+#include "vergence/rig/jpeg_tables.hpp"
 #include "vergence/rig/v4l2_format.hpp"
 
 namespace vergence::rig {
@@ -18,11 +19,6 @@ class FrameDecodeError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-// True when a JPEG carries its own Huffman tables (a DHT segment before the scan). UVC cameras'
-// MJPEG often leaves them out (the standard tables are implied); decoders cope, but a browser
-// shown the bytes as they came does not, so such a frame is not passed on as its own JPEG.
-bool jpegHasHuffmanTables(const std::uint8_t* data, std::size_t size);
 
 class V4l2FrameDecoder {
  public:
