@@ -460,9 +460,11 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   annotations.mode = controller_->name();
   annotations.processed = processed;
   annotations.targets_qus = targets_;
+  // Physical angles through the calibration in use, as the depth is measured: a replay
+  // compares its own decisions against these, so they must mean what the loop meant.
   for (Joint joint : kAllJoints) {
-    annotations.predicted_deg[static_cast<int>(joint)] = geometry::positionToAngle(
-        config_.servos.joint(joint), settle_.positionAt(joint, time_s));
+    annotations.predicted_deg[static_cast<int>(joint)] =
+        context_.angleOf(joint, settle_.positionAt(joint, time_s));
   }
   LoopStatus s;
   s.mode = controller_->name();
