@@ -67,6 +67,7 @@ void Application::startMqtt() {
   // The token is resolved by now (http.token, http.token_file or VERGENCE_TOKEN, or generated).
   options.control = mqtt::mqttControlEnabled(*config_.mqtt, !config_.http.token.empty());
   options.version = VERGENCE_VERSION;
+  options.snapshot_bytes = mqtt::snapshotNeedsToken(config_.http);
   mqtt_ = std::make_unique<mqtt::MqttBridge>(*config_.mqtt, options, *services_);
   mqtt_->start();
 }

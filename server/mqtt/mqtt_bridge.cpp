@@ -24,6 +24,11 @@ constexpr auto kOfflineAckTimeout = std::chrono::seconds(1);
 
 }  // namespace
 
+bool snapshotNeedsToken(const HttpConfig& http) {
+  // As the access guard decides for a viewing route (api/access_guard.cpp).
+  return http.protect_viewing && !http.token.empty();
+}
+
 // One connection's worth of state, living on the bridge's thread only.
 class MqttBridge::Session {
  public:
@@ -60,7 +65,10 @@ class MqttBridge::Session {
         error =
             "no answer from the broker within " + std::to_string(kConnectTimeout.count()) + " s";
       } else if (alive) {
-        if (connected_) publishStatusIfDue();
+        if (connected_) {
+          publishStatusIfDue();
+          publishSnapshotIfDue();
+        }
         continue;
       }
       socket_open_ = false;
@@ -129,12 +137,15 @@ class MqttBridge::Session {
   // Availability, the snapshot URL and the discovery documents, all retained.
   void announce() {
     client_.publish(topics_.availability, "online", 1, true);
-    client_.publish(topics_.snapshot_url, bridge_.options_.public_url + "/snapshot/left.jpg", 1,
-                    true);
+    // With the JPEG published instead, an empty retained message removes a URL an earlier run
+    // may have left: without the token it would only answer 401.
+    const bool bytes = bridge_.options_.snapshot_bytes;
+    client_.publish(topics_.snapshot_url,
+                    bytes ? "" : bridge_.options_.public_url + "/snapshot/left.jpg", 1, true);
     if (!config_.discovery) return;
     DiscoveryInfo info{config_.prefix,           config_.discovery_prefix,    config_.device_name,
                        bridge_.options_.version, bridge_.options_.public_url, modes_,
-                       bridge_.options_.control};
+                       bridge_.options_.control, bytes};
     for (const MqttMessage& m : discoveryMessages(info))
       client_.publish(m.topic, m.payload, 1, m.retain);
   }
@@ -176,6 +187,26 @@ class MqttBridge::Session {
     last_published_ = now;
     std::lock_guard lock(bridge_.mutex_);
     ++bridge_.status_.publications;
+  }
+
+  // The left snapshot as /snapshot/left.jpg serves it (the same options, so the same encoded
+  // bytes), for a new frame only, at most kMostSnapshotsPerSecond. Not retained: a picture
+  // is only worth showing while the head is online, and the broker keeps no copy of the room.
+  void publishSnapshotIfDue() {
+    if (!bridge_.options_.snapshot_bytes) return;
+    const auto now = Clock::now();
+    const double rate = std::min(config_.rate_hz, kMostSnapshotsPerSecond);
+    if (now - last_snapshot_ < std::chrono::duration<double>(1.0 / rate)) return;
+    const auto frame = bridge_.services_.hub.latest();
+    if (!frame || frame->sequence() == last_snapshot_sequence_) return;
+    const hub::SharedJpeg jpeg = frame->jpeg(hub::StreamOptions{});
+    if (!jpeg) return;
+    const std::string payload(jpeg->begin(), jpeg->end());
+    if (!client_.publish(topics_.snapshot, payload, 0, false)) return;
+    last_snapshot_ = now;
+    last_snapshot_sequence_ = frame->sequence();
+    std::lock_guard lock(bridge_.mutex_);
+    ++bridge_.status_.snapshots;
   }
 
   // "offline" by hand (a clean stop sends no last will), acknowledged or a second passed.
@@ -223,6 +254,8 @@ class MqttBridge::Session {
   Clock::time_point connect_started_{};
   json last_status_;
   Clock::time_point last_published_{};
+  Clock::time_point last_snapshot_{};
+  std::uint64_t last_snapshot_sequence_ = 0;
   std::string reported_error_;
   int offline_id_ = -1;
   bool offline_acked_ = false;

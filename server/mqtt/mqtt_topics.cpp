@@ -18,6 +18,7 @@ MqttTopics::MqttTopics(const std::string& prefix)
     : status(prefix + "/status"),
       availability(prefix + "/availability"),
       snapshot_url(prefix + "/snapshot_url"),
+      snapshot(prefix + "/snapshot"),
       set_mode(prefix + "/set/mode"),
       recenter(prefix + "/recenter"),
       look(prefix + "/look") {}
@@ -88,7 +89,10 @@ std::vector<MqttMessage> discoveryMessages(const DiscoveryInfo& info) {
   messages.push_back({configTopic("sensor", "health"), text(health)});
 
   json image = entity("left_eye", "Left eye");
-  image.update({{"url_topic", topics.snapshot_url}});
+  if (info.snapshot_bytes)
+    image.update({{"image_topic", topics.snapshot}, {"content_type", "image/jpeg"}});
+  else
+    image.update({{"url_topic", topics.snapshot_url}});
   messages.push_back({configTopic("image", "left_eye"), text(image)});
 
   if (info.control) {

@@ -1,9 +1,12 @@
 // MQTT against a real mosquitto broker on loopback: the status, availability and discovery a
 // subscriber sees, commands from the broker moving the head, bad payloads ignored, the
-// control rule, and a broker restart survived.
+// control rule, the snapshot as bytes when viewing is protected (and the token never sent),
+// and a broker restart survived.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "api/api_fixture.hpp"
 #include "api/mqtt_test_support.hpp"
@@ -217,6 +220,70 @@ TEST_F(MqttApi, AnHttpTokenTurnsControlOffUnlessMqttAsksForIt) {
   client.publish("test/head/set/mode", "manual");
   EXPECT_TRUE(eventually([&] { return app_->loop().status().mode == "manual"; }));
   EXPECT_EQ(app_->mqtt()->status().commands, 1u);
+}
+
+// Behind http.protect_viewing the snapshot URL answers 401 without the token, and a URL with
+// ?token= in a retained message would hand the secret to every subscriber: the image entity
+// reads the JPEG from a topic instead, and no payload or topic ever carries the token.
+TEST_F(MqttApi, WithProtectedViewingTheSnapshotComesAsBytesAndTheTokenNeverLeaves) {
+  const std::string token = "mqtt-must-never-see-this-7f3a9c2e51d04b86";
+  // A URL retained by an earlier run without protection, which would now only answer 401.
+  TestMqttClient watcher(broker_.port(), {"#"});
+  {
+    TestMqttClient earlier(broker_.port(), {});
+    earlier.publish("test/head/snapshot_url", "http://127.0.0.1:1/snapshot/left.jpg", true);
+    ASSERT_TRUE(watcher.waitFor("test/head/snapshot_url",
+                                [](const ReceivedMessage& m) { return !m.payload.empty(); }));
+  }
+  startServer([&](Config& c) {
+    c.http.token = token;
+    c.http.protect_viewing = true;
+  });
+
+  const auto image = watcher.waitFor("homeassistant/image/test_head/left_eye/config",
+                                     [](const ReceivedMessage& m) { return !m.payload.empty(); });
+  ASSERT_TRUE(image);
+  EXPECT_EQ(parsed(*image)["image_topic"], "test/head/snapshot");
+  EXPECT_EQ(parsed(*image)["content_type"], "image/jpeg");
+  EXPECT_FALSE(parsed(*image).contains("url_topic"));
+  EXPECT_TRUE(watcher.waitFor("test/head/snapshot_url",
+                              [](const ReceivedMessage& m) { return m.payload.empty(); }))
+      << "the stale retained URL is not removed";
+
+  // The bytes are the left eye's picture, at most once a second although status goes at 5 Hz.
+  const std::size_t before = watcher.count("test/head/snapshot");
+  const auto first = watcher.waitFor(
+      "test/head/snapshot", [](const ReceivedMessage&) { return true; }, std::chrono::seconds(20),
+      before);
+  ASSERT_TRUE(first) << "no JPEG on test/head/snapshot";
+  EXPECT_FALSE(first->retained);
+  const cv::Mat picture = decodeJpeg(first->payload);
+  EXPECT_EQ(picture.size(), cv::Size(320, 240));
+  const std::size_t at_first = watcher.count("test/head/snapshot");
+  std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+  const std::size_t in_window = watcher.count("test/head/snapshot") - at_first;
+  EXPECT_GE(in_window, 2u) << "the picture should keep coming";
+  EXPECT_LE(in_window, 4u) << "more than one picture a second";
+  EXPECT_GE(app_->mqtt()->status().snapshots, 3u);
+
+  // The URL really would not have worked without the token.
+  httplib::Client http("127.0.0.1", app_->port());
+  const auto refused = http.Get("/snapshot/left.jpg");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 401);
+
+  // Nothing published in all that time carries the token, whatever the topic.
+  const std::vector<ReceivedMessage> seen = watcher.all();
+  EXPECT_GT(seen.size(), 20u);
+  for (const ReceivedMessage& m : seen) {
+    EXPECT_EQ(m.payload.find(token), std::string::npos) << "the token is in " << m.topic;
+    EXPECT_EQ(m.topic.find(token), std::string::npos);
+  }
+  // A subscriber that comes later finds no snapshot URL kept by the broker.
+  TestMqttClient later(broker_.port(), {"test/head/snapshot_url", "test/head/availability"});
+  ASSERT_TRUE(later.waitFor("test/head/availability",
+                            [](const ReceivedMessage& m) { return m.retained; }));
+  EXPECT_EQ(later.count("test/head/snapshot_url"), 0u);
 }
 
 TEST_F(MqttApi, ReconnectsWhenTheBrokerRestarts) {

@@ -212,4 +212,9 @@ std::optional<ReceivedMessage> TestMqttClient::last(const std::string& topic) co
   return std::nullopt;
 }
 
+std::vector<ReceivedMessage> TestMqttClient::all() const {
+  std::lock_guard lock(mutex_);
+  return messages_;
+}
+
 }  // namespace vergence::testing

@@ -59,6 +59,7 @@ class TestMqttClient {
       std::chrono::seconds timeout = std::chrono::seconds(20), std::size_t from = 0);
   std::size_t count(const std::string& topic) const;
   std::optional<ReceivedMessage> last(const std::string& topic) const;
+  std::vector<ReceivedMessage> all() const;  // every message so far, in arrival order
 
  private:
   static void onConnect(mosquitto*, void* self, int code);

@@ -1,11 +1,12 @@
 // MQTT without a broker: the topics, the Home Assistant discovery documents, the command
-// payloads, the control rule and the "publish now" rule.
+// payloads, the control rule, the snapshot's URL or bytes, and the "publish now" rule.
 #include "vergence/mqtt/mqtt_topics.hpp"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include "vergence/mqtt/mqtt_bridge.hpp"
 #include "vergence/mqtt/mqtt_commands.hpp"
 #include "vergence/mqtt/status_change.hpp"
 
@@ -35,6 +36,8 @@ TEST(MqttTopics, AllUnderThePrefix) {
   EXPECT_EQ(t.set_mode, "lab/head-1/set/mode");
   EXPECT_EQ(t.recenter, "lab/head-1/recenter");
   EXPECT_EQ(t.look, "lab/head-1/look");
+  EXPECT_EQ(t.snapshot_url, "lab/head-1/snapshot_url");
+  EXPECT_EQ(t.snapshot, "lab/head-1/snapshot");
   EXPECT_EQ(nodeId("lab/head-1"), "lab_head_1");
 }
 
@@ -59,6 +62,7 @@ TEST(MqttDiscovery, TheHeadIsOneDeviceWithItsEntities) {
   EXPECT_EQ(button["payload_press"], "PRESS");
   const json image = configOf(messages, "homeassistant/image/lab_head_1/left_eye/config");
   EXPECT_EQ(image["url_topic"], "lab/head-1/snapshot_url");
+  EXPECT_FALSE(image.contains("image_topic"));
 
   // Every entity: its own unique id, the same device, retained.
   std::set<std::string> ids;
@@ -77,6 +81,31 @@ TEST(MqttDiscovery, WithoutControlTheCommandEntitiesAreRemoved) {
   EXPECT_EQ(configOf(messages, "homeassistant/select/lab_head_1/mode/config"), json(""));
   EXPECT_EQ(configOf(messages, "homeassistant/button/lab_head_1/recenter/config"), json(""));
   EXPECT_TRUE(configOf(messages, "homeassistant/sensor/lab_head_1/depth/config").is_object());
+}
+
+// Viewing behind the token: Home Assistant gets the JPEG on a topic instead of a URL it
+// could not open.
+TEST(MqttDiscovery, WithProtectedViewingTheImageComesAsBytes) {
+  DiscoveryInfo protected_info = info(true);
+  protected_info.snapshot_bytes = true;
+  const auto messages = discoveryMessages(protected_info);
+  const json image = configOf(messages, "homeassistant/image/lab_head_1/left_eye/config");
+  ASSERT_TRUE(image.is_object());
+  EXPECT_EQ(image["image_topic"], "lab/head-1/snapshot");
+  EXPECT_EQ(image["content_type"], "image/jpeg");
+  EXPECT_FALSE(image.contains("url_topic"));
+  EXPECT_EQ(image["unique_id"], "lab_head_1_left_eye") << "the same entity either way";
+}
+
+TEST(MqttDiscovery, TheSnapshotNeedsATokenOnlyWhenViewingIsProtected) {
+  HttpConfig http;
+  EXPECT_FALSE(snapshotNeedsToken(http));
+  http.token = "a-token";
+  EXPECT_FALSE(snapshotNeedsToken(http)) << "a token alone protects changes, not viewing";
+  http.protect_viewing = true;
+  EXPECT_TRUE(snapshotNeedsToken(http));
+  http.token.clear();
+  EXPECT_FALSE(snapshotNeedsToken(http)) << "no token, nothing to ask for";
 }
 
 TEST(MqttCommands, PayloadsBecomeCommandsOrAReason) {

@@ -1,5 +1,6 @@
 // The head on an MQTT broker: its status on <prefix>/status at mqtt.rate_hz and on every
-// notable change, retained availability with a last will, Home Assistant discovery, and the
+// notable change, retained availability with a last will, Home Assistant discovery, the left
+// snapshot (its URL, or when viewing needs the token its JPEG at most once a second), and the
 // command topics (when control over MQTT is allowed). One thread of its own does all the
 // network work, reconnecting with a doubling pause; the control loop is only read (status
 // snapshots) and given queued commands, never waited on.
@@ -24,13 +25,24 @@ struct MqttBridgeOptions {
   std::string public_url;  // the dashboard, for discovery (snapshot URL, configuration_url)
   bool control = true;     // subscribe to the command topics (mqttControlEnabled)
   std::string version;     // the device's sw_version
+  // Publish the left snapshot's JPEG on <prefix>/snapshot instead of its URL: the URL would
+  // need the token (http.protect_viewing), which must never go to the broker.
+  bool snapshot_bytes = false;
 };
+
+// Snapshot JPEGs are published at the status rate but never more often than this: a frame is
+// 30-60 kB, and Home Assistant's image entity is a picture, not a stream.
+constexpr double kMostSnapshotsPerSecond = 1.0;
+
+// Whether the snapshot URL needs a token, so MQTT must carry the JPEG itself.
+bool snapshotNeedsToken(const HttpConfig& http);
 
 struct MqttBridgeStatus {
   bool connected = false;
   bool control = false;
   std::uint64_t connects = 0;      // accepted connections (the first, then each reconnect)
   std::uint64_t publications = 0;  // status documents sent
+  std::uint64_t snapshots = 0;     // snapshot JPEGs sent (snapshot_bytes only)
   std::uint64_t commands = 0;      // command messages applied
   std::uint64_t ignored = 0;       // messages refused (bad payload, retained, refused by the loop)
   std::string last_error;          // why the connection last failed or was lost
