@@ -15,6 +15,11 @@ option(VERGENCE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(VERGENCE_BUILD_TESTS "Build the tests" ON)
 option(VERGENCE_BUILD_BENCH "Build the benchmarks" ON)
 option(VERGENCE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; scripts/fuzz.sh)" OFF)
+# OpenCV's videoio reads the cameras given as rtsp://, https:// or a video file (FFmpeg,
+# GStreamer: ~178 Debian packages, ~314 MB in the image). V4L2 devices and http:// MJPEG are
+# read without it, so the lean container image builds with OFF; a camera that needs it is then
+# refused at start (rig/videoio_support.hpp).
+option(VERGENCE_WITH_VIDEOIO "Read rtsp://, https:// and video-file cameras with OpenCV's videoio" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # A compiler cache when the machine has one (developers' machines; CI builds without).
@@ -32,8 +37,12 @@ endif()
 
 # Only the OpenCV modules the server runs: each one's runtime package is a dependency of the
 # container image (imgcodecs alone pulls GDAL, FFmpeg and ~170 packages; stills are read with
-# libpng and TurboJPEG instead, rig/image_file.hpp).
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc videoio objdetect calib3d)
+# libpng and TurboJPEG instead, rig/image_file.hpp). OpenCV_LIBS lists just these.
+set(VERGENCE_OPENCV_MODULES core imgproc objdetect calib3d)
+if(VERGENCE_WITH_VIDEOIO)
+  list(APPEND VERGENCE_OPENCV_MODULES videoio)
+endif()
+find_package(OpenCV 4 REQUIRED COMPONENTS ${VERGENCE_OPENCV_MODULES})
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
@@ -51,6 +60,12 @@ set(VERGENCE_WEB_DIR "${CMAKE_INSTALL_PREFIX}/share/vergence/web" CACHE PATH "In
 file(GLOB_RECURSE VERGENCE_CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/server/*/*.cpp)
 list(FILTER VERGENCE_CORE_SOURCES EXCLUDE REGEX "/server/tools/")
+# With videoio or without: the OpenCV reader and its factory, or a factory that refuses.
+if(VERGENCE_WITH_VIDEOIO)
+  list(FILTER VERGENCE_CORE_SOURCES EXCLUDE REGEX "/server/rig/videoio_absent\\.cpp$")
+else()
+  list(FILTER VERGENCE_CORE_SOURCES EXCLUDE REGEX "/server/rig/(opencv_camera|videoio_present)\\.cpp$")
+endif()
 add_library(vergence_core STATIC ${VERGENCE_CORE_SOURCES})
 # The paths above, as a generated header rather than compile definitions: only the files that
 # include it depend on where the checkout is.
@@ -79,6 +94,11 @@ install(DIRECTORY web/ DESTINATION share/vergence/web)
 install(DIRECTORY config/ DESTINATION share/vergence/config)
 
 if(VERGENCE_BUILD_TESTS)
+  if(NOT VERGENCE_WITH_VIDEOIO)
+    # The suite reads video files as cameras and tests the OpenCV reader itself.
+    message(FATAL_ERROR "the tests need VERGENCE_WITH_VIDEOIO=ON; a build without videoio "
+                        "(the lean image's) is configured with -DVERGENCE_BUILD_TESTS=OFF")
+  endif()
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -5,6 +5,8 @@
 
 #include "vergence/app/hardware_rig.hpp"
 #include "vergence/app/replay_rig.hpp"
+#include "vergence/config/config_loader.hpp"
+#include "vergence/rig/videoio_support.hpp"
 #include "vergence/sim/simulated_rig.hpp"
 
 namespace vergence::app {
@@ -18,6 +20,13 @@ std::unique_ptr<rig::Rig> makeRig(const Config& config) {
   return std::make_unique<HardwareRig>(config);
 }
 
-void checkSources(const Config& config) { openReplayedRecording(config); }
+void checkSources(const Config& config) {
+  for (const auto& [key, source] : {std::pair{"cameras.left", &config.cameras.left},
+                                    std::pair{"cameras.right", &config.cameras.right}}) {
+    if (const auto refusal = rig::videoioRefusal(key, *source, rig::videoioBuilt()))
+      throw ConfigError(*refusal);
+  }
+  openReplayedRecording(config);
+}
 
 }  // namespace vergence::app

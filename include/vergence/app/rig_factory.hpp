@@ -12,8 +12,9 @@ namespace vergence::app {
 // Throws std::runtime_error naming the part that could not be made.
 std::unique_ptr<rig::Rig> makeRig(const Config& config);
 
-// What can be checked about the sources without opening a device: a replayed recording is
-// opened and read through. Throws ConfigError naming the key (--check-config and start).
+// What can be checked about the sources without opening a device: a camera this build has no
+// reader for (one that needs videoio in a build without it) is refused, a replayed recording
+// is opened and read through. Throws ConfigError naming the key (--check-config and start).
 void checkSources(const Config& config);
 
 }  // namespace vergence::app

@@ -1,7 +1,8 @@
 // One camera of the pair as the stereo pairing sees it: a reader on its own thread that keeps
 // only the newest frame, reports its state and is told the camera's latency. V4L2 devices are
 // read directly, the driver's stamps kept; MJPEG over http:// part by part, its stamps kept;
-// OpenCV reads rtsp://, https:// and files.
+// OpenCV's videoio reads rtsp://, https:// and files (a build may leave it out,
+// rig/videoio_support.hpp).
 #pragma once
 
 #include <cstdint>
@@ -27,6 +28,11 @@ struct CameraRequest {
 enum class SourceKind { DeviceIndex, DevicePath, Url, File };
 SourceKind classifySource(const std::string& source);
 
+// Which reader a real source gets: devices V4L2Camera, http:// URLs MjpegHttpCamera, everything
+// else (rtsp://, https://, video files) OpenCvCamera through OpenCV's videoio.
+enum class CameraReader { V4L2, MjpegHttp, OpenCvVideoio };
+CameraReader cameraReaderFor(const std::string& source);
+
 struct BackoffPolicy {
   double initial_s = 0.25;
   double max_s = 5.0;
@@ -42,8 +48,8 @@ class CameraSource {
   virtual void setLatencyS(std::optional<double> latency_s) = 0;
 };
 
-// The reader for `request.source`: V4L2Camera for a device index ("0") or path ("/dev/..."),
-// MjpegHttpCamera for http:// URLs, OpenCvCamera otherwise.
+// The reader cameraReaderFor(request.source) names. In a build without videoio an OpenCV source
+// throws std::runtime_error (checkSources has refused such a configuration at start already).
 std::unique_ptr<CameraSource> makeCameraSource(const CameraRequest& request, const Clock& clock,
                                                BackoffPolicy backoff = {});
 
