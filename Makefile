@@ -15,7 +15,7 @@ JOBS ?= $(shell nproc)
 CONFIG ?= config/default.json
 CMAKE_FLAGS ?=
 
-.PHONY: help deps build run test test-sanitize fuzz bench soak experiment image test-image clean
+.PHONY: help deps build run test test-sanitize fuzz bench soak experiment image image-videoio test-image clean
 
 help: ## list the targets
 	@echo "usage: make TARGET [BUILD=build] [CONFIG=config/default.json] [JOBS=N]"
@@ -83,15 +83,21 @@ experiment: build ## the depth experiment and the moving targets in full, in BUI
 	  --calibrate 30,60,100,150 --out $(BUILD)/experiments/depth-latency
 
 # The container image (docker/Dockerfile) with Docker, or podman when no Docker daemon answers.
-image: ## build the container image vergence:latest (docker or podman)
+# vergence:latest is the lean one (V4L2 and http:// MJPEG cameras); vergence:videoio adds
+# OpenCV's videoio for rtsp://, https:// and video-file cameras (~314 MB more).
+image: ## build the lean container image vergence:latest (docker or podman)
 	bash scripts/build-image.sh
+
+image-videoio: ## build the container image with videoio (rtsp, files) as vergence:videoio
+	bash scripts/build-image.sh --videoio
 
 # The image built for real and its server run from the image's root (tests/deploy/test_image.py):
 # minutes, and apt inside the build needs a Debian mirror, so it is not part of `make test`.
+# The lean image; `make test-image VIDEOIO=ON` the one with videoio.
 test-image: ## build the image with podman and run its server from the image's root
 	bash scripts/install-deps.sh --image
 	mkdir -p $(BUILD)
-	python3 tests/deploy/run.py test_image $(abspath $(BUILD))
+	python3 tests/deploy/run.py test_image $(abspath $(BUILD)) $(if $(filter ON,$(VIDEOIO)),--videoio)
 
 clean: ## remove the build folders
 	rm -rf $(BUILD) $(ASAN_BUILD) $(FUZZ_BUILD)

@@ -1,31 +1,42 @@
 # The vergence server image: built with the project's own scripts, run with only its runtime
 # libraries, as a non-root user in the video and dialout groups. Build from the repository root:
-#   docker build -f docker/Dockerfile -t vergence .
-# or use docker/compose.yaml (profiles "sim" and "hardware"); see docs/deployment.md.
+#   docker build -f docker/Dockerfile -t vergence:latest .                                  # lean
+#   docker build -f docker/Dockerfile --build-arg VERGENCE_VIDEOIO=ON -t vergence:videoio .
+# or `make image` / `make image-videoio`, or docker/compose.yaml (profiles "sim" and
+# "hardware"); see docs/deployment.md.
+
+# OFF (the default, the lean image): V4L2 devices and http:// MJPEG cameras, read by the server
+# itself. ON: also rtsp://, https:// and video-file cameras through OpenCV's videoio, whose
+# runtime package brings FFmpeg, GStreamer, GDAL and ~178 packages (~314 MB) more.
+ARG VERGENCE_VIDEOIO=OFF
 
 # ---- build: the same dependency script and CMake build that CI proves ----
 FROM debian:bookworm AS build
+ARG VERGENCE_VIDEOIO
 WORKDIR /src
 # The script alone first, so the package layer survives source edits.
 COPY scripts/install-deps.sh scripts/install-deps.sh
 RUN bash scripts/install-deps.sh --build-only && rm -rf /var/lib/apt/lists/*
 COPY . .
-RUN cmake -S . -B /build -DVERGENCE_WERROR=ON -DVERGENCE_BUILD_TESTS=OFF -DVERGENCE_BUILD_BENCH=OFF \
+# CMake would take "yes" or "1" as ON where the runtime stage below tests for ON: only the two.
+RUN case "$VERGENCE_VIDEOIO" in ON|OFF) ;; *) echo "VERGENCE_VIDEOIO=$VERGENCE_VIDEOIO: ON or OFF" >&2; exit 1 ;; esac \
+ && cmake -S . -B /build -DVERGENCE_WERROR=ON -DVERGENCE_BUILD_TESTS=OFF -DVERGENCE_BUILD_BENCH=OFF \
+      -DVERGENCE_WITH_VIDEOIO="$VERGENCE_VIDEOIO" \
  && cmake --build /build -j"$(nproc)" \
  && bash docker/stage-install.sh /build /stage
 
 # ---- runtime: Debian 12 again (slim: the same packages without docs and manuals) ----
 FROM debian:bookworm-slim AS runtime
+ARG VERGENCE_VIDEOIO
 # The shared libraries vergence-server links (ldd + dpkg -S, checked by
 # tests/deploy/test_staged_root.py), and opencv-data for the Haar cascades. No imgcodecs: the
 # simulator reads its face with libpng/TurboJPEG (imgcodecs alone would add GDAL, proj-data and
 # ~130 packages). libopencv-core406 itself brings Mesa and LLVM (through libglx0): the biggest
-# part of what remains.
+# part of what remains (docs/deployment.md has the figures).
 RUN apt-get update \
  && apt-get install -y --no-install-recommends \
       libopencv-core406 \
       libopencv-imgproc406 \
-      libopencv-videoio406 \
       libopencv-objdetect406 \
       libopencv-calib3d406 \
       libcpp-httplib0.11 \
@@ -33,6 +44,9 @@ RUN apt-get update \
       libpng16-16 \
       libmosquitto1 \
       opencv-data \
+ && if [ "$VERGENCE_VIDEOIO" = ON ]; then \
+      apt-get install -y --no-install-recommends libopencv-videoio406; \
+    fi \
  && apt-get clean \
  && rm -rf /var/lib/apt/lists/*
 
@@ -54,8 +68,10 @@ COPY --from=build /stage/etc/vergence/ /etc/vergence/
 
 USER vergence
 WORKDIR /usr/local/share/vergence
-# The user has no home; caches (GStreamer's registry, ...) go to /tmp, which compose mounts
-# as a tmpfs over an otherwise read-only root.
+# Which of the two it is, for `docker image inspect` and the tests.
+LABEL org.vergence.videoio="$VERGENCE_VIDEOIO"
+# The user has no home; caches (GStreamer's registry in the videoio image, ...) go to /tmp,
+# which compose mounts as a tmpfs over an otherwise read-only root.
 ENV XDG_CACHE_HOME=/tmp
 EXPOSE 8080
 # vergence-healthcheck is docker/healthcheck.sh: bash's /dev/tcp, no HTTP client in the image.

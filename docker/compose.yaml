@@ -6,10 +6,17 @@
 # port on another address lets anyone who reaches it move the head (docs/deployment.md).
 
 x-vergence: &vergence
+  # The lean image by default: V4L2 webcams and http:// MJPEG (IP) cameras. For rtsp://,
+  # https:// or video-file cameras, build the one with OpenCV's videoio: in docker/.env
+  #   VERGENCE_VIDEOIO=ON
+  #   VERGENCE_IMAGE=vergence:videoio
+  # (a lean image refuses such a camera at start, naming the key).
   build:
     context: ..
     dockerfile: docker/Dockerfile
-  image: vergence:latest
+    args:
+      VERGENCE_VIDEOIO: ${VERGENCE_VIDEOIO:-OFF}
+  image: ${VERGENCE_IMAGE:-vergence:latest}
   # tini as PID 1: signals reach the server and it puts the servos in their on_exit state.
   init: true
   restart: unless-stopped

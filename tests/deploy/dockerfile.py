@@ -1,8 +1,11 @@
 # Reads docker/Dockerfile and .dockerignore the way the Docker builder does, for the tests.
 """Just enough of Dockerfile and .dockerignore syntax for our own files:
-stages (FROM ... AS name), instructions with backslash continuations and comments, exec-form
-(JSON array) and shell-form arguments, COPY --from; .dockerignore patterns with **, leading
-"!" exceptions, and a path excluded when it or any parent folder matches (Docker's rule)."""
+stages (FROM ... AS name), build arguments (ARG before the first FROM with its default, ARG in a
+stage taking it over or setting its own), instructions with backslash continuations and
+comments, exec-form (JSON array) and shell-form arguments, COPY --from, and in a RUN the one
+shell construct the Dockerfile branches with, `if [ "$ARG" = VALUE ]; then ...; fi`;
+.dockerignore patterns with **, leading "!" exceptions, and a path excluded when it or any
+parent folder matches (Docker's rule)."""
 
 import json
 import re
@@ -31,13 +34,27 @@ class Stage:
     base: str
     name: str
     instructions: list = field(default_factory=list)
+    args: dict = field(default_factory=dict)  # the stage's ARGs with their defaults
 
     def all(self, keyword):
         return [i for i in self.instructions if i.keyword == keyword]
 
+    def argValues(self, **build_args):
+        """The stage's ARG values for a build given these --build-arg values."""
+        unknown = set(build_args) - set(self.args)
+        if unknown:
+            raise ValueError(f"stage {self.name} declares no ARG {sorted(unknown)}")
+        return {**self.args, **build_args}
+
+
+def _argument(args):
+    name, equals, default = args.partition("=")
+    return name.strip(), (default.strip().strip('"') if equals else None)
+
 
 def parseDockerfile(text):
     stages = []
+    global_args = {}
     logical = []
     current = ""
     for raw in text.splitlines():
@@ -60,10 +77,17 @@ def parseDockerfile(text):
             words = args.split()
             name = words[2] if len(words) >= 3 and words[1].upper() == "AS" else str(len(stages))
             stages.append(Stage(base=words[0], name=name))
+        elif not stages and keyword == "ARG":
+            name, default = _argument(args)
+            global_args[name] = default
         elif not stages:
             raise ValueError(f"{keyword} before the first FROM")
         else:
             stages[-1].instructions.append(Instruction(keyword, args.strip()))
+            if keyword == "ARG":
+                # Docker's rule: a stage sees a global ARG only when it declares it again.
+                name, default = _argument(args)
+                stages[-1].args[name] = default if default is not None else global_args.get(name)
     return stages
 
 
@@ -77,9 +101,25 @@ def copyFlags(instruction):
     return flags, words[:-1], words[-1]
 
 
-def aptInstallPackages(run_args):
-    """Package names of every `apt-get install` in one RUN's shell command."""
+_CONDITION = re.compile(r'if \[ "\$(\w+)" = (\w+) \];\s*then\s+(.*?);\s*fi\b')
+
+
+def resolveConditions(run_args, arg_values):
+    """The RUN's shell command with each `if [ "$ARG" = VALUE ]; then BODY; fi` replaced by its
+    BODY when the ARG has that value, else by nothing."""
+    def choose(match):
+        name, value, body = match.groups()
+        if name not in arg_values:
+            raise ValueError(f"${name} is not an ARG of this stage")
+        return body if arg_values[name] == value else ""
+    return _CONDITION.sub(choose, run_args)
+
+
+def aptInstallPackages(run_args, arg_values=None):
+    """Package names of every `apt-get install` in one RUN's shell command, for a build with
+    these ARG values (Stage.argValues)."""
     packages = []
+    run_args = resolveConditions(run_args, arg_values or {})
     for command in re.split(r"&&|;|\|\|", run_args):
         words = shlex.split(command)
         if len(words) >= 2 and words[0] == "apt-get" and "install" in words:

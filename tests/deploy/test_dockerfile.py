@@ -1,4 +1,5 @@
-# docker/Dockerfile as text: the build stage uses the project's scripts, the runtime stage is lean.
+# docker/Dockerfile as text: the build stage uses the project's scripts, the runtime stage is lean,
+# and one build argument (VERGENCE_VIDEOIO, OFF by default) adds OpenCV's videoio to both.
 import json
 import os
 import re
@@ -54,18 +55,42 @@ class DockerfileTest(unittest.TestCase):
         self.assertIn("cmake --build /build", runs)
         self.assertIn("bash docker/stage-install.sh /build /stage", runs)
 
+    def testVideoioIsOneBuildArgumentOffByDefault(self):
+        # Both stages follow the one ARG: the build's CMake option and the runtime's package.
+        self.assertEqual(self.build.args, {"VERGENCE_VIDEOIO": "OFF"})
+        self.assertEqual(self.runtime.args, {"VERGENCE_VIDEOIO": "OFF"})
+        runs = " ".join(r.args for r in self.build.all("RUN"))
+        self.assertIn('-DVERGENCE_WITH_VIDEOIO="$VERGENCE_VIDEOIO"', runs)
+        # Anything but ON and OFF stops the build: CMake and the runtime's test would disagree.
+        self.assertRegex(runs, r'case "\$VERGENCE_VIDEOIO" in ON\|OFF\) ;; \*\).*exit 1')
+        labels = [label.args for label in self.runtime.all("LABEL")]
+        self.assertIn('org.vergence.videoio="$VERGENCE_VIDEOIO"', labels)
+        # Developer builds and the test suite keep videoio; only the image leaves it out.
+        self.assertRegex(read("CMakeLists.txt"), r'option\(VERGENCE_WITH_VIDEOIO "[^"]*" ON\)')
+
+    def testTheLeanImageHasNoVideoioAndTheOtherOnlyAddsIt(self):
+        lean = self.runtimePackages("OFF")
+        full = self.runtimePackages("ON")
+        self.assertEqual(lean, self.runtimePackages())  # the default is the lean one
+        for package in lean:
+            self.assertNotIn("videoio", package)
+            self.assertNotIn("imgcodecs", package)
+        self.assertEqual(sorted(set(full) - set(lean)), ["libopencv-videoio406"])
+        self.assertEqual(set(lean) - set(full), set())
+
     def testRuntimeInstallsNoDevelopmentPackages(self):
-        packages = self.runtimePackages()
-        self.assertTrue(packages)
-        for package in packages:
-            self.assertFalse(package.endswith("-dev"), package)
-            self.assertNotIn(package, ("build-essential", "cmake", "g++", "gcc"))
-        self.assertIn("opencv-data", packages)  # the Haar cascades
+        for variant in ("OFF", "ON"):
+            packages = self.runtimePackages(variant)
+            self.assertTrue(packages)
+            for package in packages:
+                self.assertFalse(package.endswith("-dev"), package)
+                self.assertNotIn(package, ("build-essential", "cmake", "g++", "gcc"))
+            self.assertIn("opencv-data", packages)  # the Haar cascades
         self.assertIn("--no-install-recommends", " ".join(r.args for r in self.runtime.all("RUN")))
 
     def testRuntimePackagesAreThisDebiansNames(self):
         # The build machine has the -dev packages, which depend on exactly these runtime ones.
-        for package in self.runtimePackages():
+        for package in self.runtimePackages("ON"):
             status = subprocess.run(["dpkg-query", "-W", "-f=${Status}", package],
                                     capture_output=True, text=True, timeout=30)
             self.assertIn("install ok installed", status.stdout, package)
@@ -142,10 +167,12 @@ class DockerfileTest(unittest.TestCase):
         self.assertFalse(ignore.excludes("sub/a.log"))  # * does not cross /
         self.assertTrue(ignore.excludes("deep/er/tmp/x"))
 
-    def runtimePackages(self):
+    def runtimePackages(self, videoio=None):
+        """What the runtime stage installs with VERGENCE_VIDEOIO=videoio (None: its default)."""
+        values = self.runtime.argValues(**({} if videoio is None else {"VERGENCE_VIDEOIO": videoio}))
         packages = []
         for run in self.runtime.all("RUN"):
-            packages += dockerfile.aptInstallPackages(run.args)
+            packages += dockerfile.aptInstallPackages(run.args, values)
         return packages
 
 

@@ -1,6 +1,8 @@
 # The container image built for real (podman, no Docker engine needed) and run from its own root.
-"""Usage (`make test-image` does this): run.py test_image BUILD_DIR. Not in ctest's set: it takes
-minutes and apt inside the build stage needs a Debian mirror.
+"""Usage (`make test-image` does this): run.py test_image BUILD_DIR [--videoio]. Not in ctest's
+set: it takes minutes and apt inside the build stage needs a Debian mirror. Without --videoio it
+builds and checks the lean image (the default, vergence:latest's); with it the one with OpenCV's
+videoio (VERGENCE_VIDEOIO=ON, vergence:videoio's).
 
 1. A Debian 12 base: `mmdebstrap --variant=minbase bookworm` with the slim images' dpkg
    excludes (no docs, manuals, locales), cached as a tarball under BUILD_DIR/image-base/ and
@@ -14,7 +16,11 @@ minutes and apt inside the build stage needs a Debian mirror.
    `chroot --userspec=10001:10001` (`podman run` needs more than some sandboxes allow): the
    image's entrypoint and command with its config, on a loopback port, must serve /api/health
    and a snapshot, pass the image's health check script run the same way, and leave on SIGTERM.
-Each phase's time is printed; the figures are for the report, nothing here asserts on time."""
+5. The variant: its label, whether OpenCV's videoio (and FFmpeg, GStreamer) is installed, and
+   whether the server takes a video file as a camera (the lean one must refuse it at start,
+   naming cameras.left).
+Each phase's time and the image's size and biggest packages are printed; the figures are for
+the report, nothing here asserts on time."""
 
 import json
 import os
@@ -33,7 +39,7 @@ import urllib.request
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE_DIR = os.path.abspath(os.path.join(HERE, "..", ".."))
 BASE_TAGS = ("docker.io/library/debian:bookworm", "docker.io/library/debian:bookworm-slim")
-IMAGE = "localhost/vergence:deploy-test"
+IMAGE = "localhost/vergence:deploy-test"  # + "-videoio" for that variant
 USER = "10001:10001"
 # The folders Debian's official -slim images leave out (debuerreotype's slimify list).
 SLIM_DPKG_OPTIONS = [
@@ -93,6 +99,8 @@ def step(name, started):
 class Image:
     """Made once for the module: the base, the build, the mounted root."""
     build_dir = None
+    videoio = False
+    name = IMAGE
     root = None
     inspect = None
     base_size = 0
@@ -132,27 +140,30 @@ def ensureBase(build_dir):
 
 
 def setUpModule():
-    if len(sys.argv) < 2:
-        raise AssertionError("usage: run.py test_image BUILD_DIR (make test-image passes it)")
+    if len(sys.argv) < 2 or sys.argv[2:] not in ([], ["--videoio"]):
+        raise AssertionError("usage: run.py test_image BUILD_DIR [--videoio] (make test-image passes it)")
     for tool in ("podman", "mmdebstrap", "chroot"):
         if shutil.which(tool) is None:
             raise AssertionError(f"{tool} is missing: scripts/install-deps.sh installs it")
     Image.build_dir = os.path.abspath(sys.argv[1])
+    Image.videoio = sys.argv[2:] == ["--videoio"]
+    Image.name = IMAGE + ("-videoio" if Image.videoio else "")
     ensureBase(Image.build_dir)
 
     started = time.monotonic()
-    previous = run(["podman", "image", "inspect", "--format", "{{.Id}}", IMAGE], 60).stdout.strip()
+    previous = run(["podman", "image", "inspect", "--format", "{{.Id}}", Image.name], 60).stdout.strip()
     environment = dict(os.environ, VERGENCE_IMAGE_ENGINE="podman")
-    result = run(["bash", os.path.join(SOURCE_DIR, "scripts", "build-image.sh"), "--tag", IMAGE, "--", "--pull=never"],
-                 BUILD_TIMEOUT_S, env=environment)
+    variant = ["--videoio"] if Image.videoio else []
+    result = run(["bash", os.path.join(SOURCE_DIR, "scripts", "build-image.sh"), *variant, "--tag", Image.name,
+                  "--", "--pull=never"], BUILD_TIMEOUT_S, env=environment)
     if result.returncode != 0:
         raise AssertionError("the image build failed:\n" + result.stdout[-6000:] + result.stderr[-4000:])
     step("podman build", started)
-    Image.inspect = json.loads(run(["podman", "image", "inspect", IMAGE], 60).stdout)[0]
+    Image.inspect = json.loads(run(["podman", "image", "inspect", Image.name], 60).stdout)[0]
     if previous and previous != Image.inspect["Id"]:
         run(["podman", "rmi", previous], 120)  # this test's image of an older source tree
 
-    mounted = run(["podman", "image", "mount", IMAGE], 120)
+    mounted = run(["podman", "image", "mount", Image.name], 120)
     if mounted.returncode != 0:
         raise AssertionError("podman image mount failed:\n" + mounted.stderr)
     Image.root = mounted.stdout.strip()
@@ -160,7 +171,15 @@ def setUpModule():
 
 def tearDownModule():
     if Image.root:
-        run(["podman", "image", "unmount", IMAGE], 120)
+        run(["podman", "image", "unmount", Image.name], 120)
+
+
+def installedPackages():
+    """Package name -> installed size (kB) in the image's root."""
+    packages = run(["chroot", Image.root, "dpkg-query", "-W", "-f", "${Installed-Size}\t${Package}\n"], 60)
+    if packages.returncode != 0:
+        raise AssertionError("dpkg-query in the image's root failed:\n" + packages.stderr)
+    return {name: int(kb or 0) for kb, name in (line.split("\t") for line in packages.stdout.splitlines())}
 
 
 def healthcheck():
@@ -193,14 +212,47 @@ class ImageTest(unittest.TestCase):
 
     def testReportSizeAndPackages(self):
         size = Image.inspect["Size"]
-        packages = run(["chroot", Image.root, "dpkg-query", "-W", "-f", "${Installed-Size}\t${Package}\n"], 60)
-        self.assertEqual(packages.returncode, 0, packages.stderr)
-        rows = sorted((int(kb or 0), name) for kb, name in (line.split("\t") for line in packages.stdout.splitlines()))
-        print(f"test_image: {size / 1e6:.0f} MB ({(size - Image.base_size) / 1e6:.0f} MB above the "
-              f"{Image.base_size / 1e6:.0f} MB base), {len(rows)} packages; the biggest:", flush=True)
-        for kb, name in reversed(rows[-12:]):
+        rows = sorted((kb, name) for name, kb in installedPackages().items())
+        print(f"test_image: {'videoio' if Image.videoio else 'lean'} image: {size / 1e6:.0f} MB "
+              f"({(size - Image.base_size) / 1e6:.0f} MB above the {Image.base_size / 1e6:.0f} MB base), "
+              f"{len(rows)} packages; the biggest:", flush=True)
+        for kb, name in reversed(rows[-16:]):
             print(f"test_image:   {kb / 1024:7.1f} MB  {name}", flush=True)
         self.assertGreater(size, Image.base_size)
+
+    def testTheVariantIsTheOneAskedFor(self):
+        labels = self.config.get("Labels") or {}
+        self.assertEqual(labels.get("org.vergence.videoio"), "ON" if Image.videoio else "OFF")
+        installed = installedPackages()
+        # videoio and what only it brings: FFmpeg's codecs, GStreamer.
+        for package in ("libopencv-videoio406", "libavcodec59", "libgstreamer1.0-0"):
+            self.assertEqual(package in installed, Image.videoio, package)
+        self.assertNotIn("libopencv-imgcodecs406", installed)
+
+    def testAVideoFileCameraIsReadOnlyWithVideoio(self):
+        # The image's hardware config with a video file as the left camera, checked by the
+        # image's server as its user: the lean image must refuse it, naming the key.
+        with open(os.path.join(Image.root, "usr/local/share/vergence/config/container.json")) as f:
+            config = json.load(f)
+        config["cameras"]["left"] = "/usr/local/share/vergence/clip.avi"
+        scratch = tempfile.TemporaryDirectory(prefix="vergence-image-")
+        self.addCleanup(scratch.cleanup)
+        os.chmod(scratch.name, 0o755)
+        target = os.path.join(Image.root, "tmp")
+        result = run(["mount", "--bind", scratch.name, target], 30)
+        self.assertEqual(result.returncode, 0, f"mount --bind {scratch.name} {target}: {result.stderr}")
+        self.addCleanup(run, ["umount", target], 30)
+        with open(os.path.join(scratch.name, "video.json"), "w") as f:
+            json.dump(config, f)
+        environment = dict(item.split("=", 1) for item in self.config.get("Env", []))
+        checked = run(self.chrooted(["/usr/local/bin/vergence-server", "--config", "/tmp/video.json",
+                                     "--check-config"], environment), 60)
+        if Image.videoio:
+            self.assertEqual(checked.returncode, 0, checked.stderr)
+        else:
+            self.assertEqual(checked.returncode, 2, checked.stdout + checked.stderr)
+            self.assertIn('cameras.left: "/usr/local/share/vergence/clip.avi"', checked.stderr)
+            self.assertIn("this build has no videoio", checked.stderr)
 
     def chrooted(self, command, environment):
         """The command as the image would run it: its user, its working folder, its environment."""

@@ -3,12 +3,15 @@
 
 docker/stage-install.sh (the very script the Dockerfile's build stage runs) installs the build
 into a temporary DESTDIR. The Dockerfile's runtime COPY list is checked against that tree in
-both directions, the runtime packages against the libraries the staged binaries link, and the
+both directions, the runtime packages (of the image variant this build is: its
+VERGENCE_WITH_VIDEOIO is the Dockerfile's VERGENCE_VIDEOIO) against the libraries the staged
+binaries link, and the
 staged server is started from the staged folder with the container's sim configuration (its
 image paths re-rooted at the staged folder) and must serve /api/health, the staged dashboard
 and pass the image's own health check. The hardware configuration runs too, with stand-ins
 for its devices: none (it must stay up and report itself unhealthy), then the staged
-vergence-sim-maestro on a pty and a video file for the cameras (a jog must move the pan)."""
+vergence-sim-maestro on a pty and a video file for the cameras (a jog must move the pan; a
+build without videoio must refuse the video file at start instead, naming cameras.left)."""
 
 import copy
 import http.server
@@ -112,6 +115,16 @@ def reroot(config, stage):
     return config
 
 
+def buildVideoio(build_dir):
+    """ON or OFF: the build's VERGENCE_WITH_VIDEOIO, from its CMakeCache.txt."""
+    with open(os.path.join(build_dir, "CMakeCache.txt")) as f:
+        for line in f:
+            if line.startswith("VERGENCE_WITH_VIDEOIO:"):
+                value = line.strip().partition("=")[2].upper()
+                return "ON" if value in ("ON", "1", "TRUE", "YES", "Y") else "OFF"
+    raise AssertionError(f"{build_dir}/CMakeCache.txt has no VERGENCE_WITH_VIDEOIO")
+
+
 def stateFolder(stage):
     return os.path.join(os.path.dirname(stage), "state")
 
@@ -198,9 +211,12 @@ class StagedFixture(unittest.TestCase):
                 yield source[len("/stage"):], destination
 
     def runtimePackages(self):
+        """What the runtime stage installs for an image of this build: the build's
+        VERGENCE_WITH_VIDEOIO is the Dockerfile's VERGENCE_VIDEOIO."""
+        values = self.runtime.argValues(VERGENCE_VIDEOIO=buildVideoio(Staged.build_dir))
         packages = set()
         for run in self.runtime.all("RUN"):
-            packages.update(dockerfile.aptInstallPackages(run.args))
+            packages.update(dockerfile.aptInstallPackages(run.args, values))
         return packages
 
     def stagedExecutables(self):
@@ -430,7 +446,10 @@ class StagedHardwareConfigTest(StagedFixture):
 
     def testHardwareConfigWithoutAHeadStaysUpAndUnhealthy(self):
         missing = os.path.join(self.folder.name, "absent")
-        config = self.hardwareConfig(missing + "-video0", missing + "-video2", missing + "-maestro")
+        # Webcams that are not plugged in: device paths (read by V4L2, as /dev/video0 is in
+        # the container) that do not exist.
+        absent_camera = f"/dev/vergence-test-absent-{os.getpid()}-video"
+        config = self.hardwareConfig(absent_camera + "0", absent_camera + "2", missing + "-maestro")
         port = freePort()
         process, _ = self.startStagedServer(port, config, "no-head", healthy=False)
         # The first answers may come before the first attempt to open the devices.
@@ -457,6 +476,9 @@ class StagedHardwareConfigTest(StagedFixture):
         link = os.path.join(self.folder.name, "maestro")
         maestro = self.startSimMaestro(link)
         video = os.path.join(SOURCE_DIR, "tests", "data", "Megamind.avi")
+        if buildVideoio(Staged.build_dir) == "OFF":
+            self.assertVideoFileRefused(self.hardwareConfig(video, video, link), video)
+            return
         port = freePort()
         process, (status, body) = self.startStagedServer(port, self.hardwareConfig(video, video, link),
                                                          "pty-maestro")
@@ -487,6 +509,20 @@ class StagedHardwareConfigTest(StagedFixture):
         maestro.send_signal(signal.SIGTERM)
         maestro.wait(timeout=STOP_TIMEOUT_S)
         self.assertFalse(os.path.lexists(link))
+
+
+    def assertVideoFileRefused(self, config, video):
+        """A build without videoio (the lean image's) cannot read a video file: it must say so
+        at start, naming the key, rather than run with a camera that never delivers."""
+        path = os.path.join(self.folder.name, "video-cameras.json")
+        with open(path, "w") as f:
+            json.dump(config, f)
+        for extra in (["--check-config"], ["--bind", "127.0.0.1", "--port", str(freePort())]):
+            result = subprocess.run([self.server, "--config", path, *extra], capture_output=True,
+                                    text=True, timeout=60, cwd=self.stage)
+            self.assertEqual(result.returncode, 2, result.stdout + result.stderr)
+            self.assertIn(f'cameras.left: "{video}"', result.stderr)
+            self.assertIn("this build has no videoio", result.stderr)
 
 
 class HealthcheckScriptTest(unittest.TestCase):
