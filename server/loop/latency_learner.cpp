@@ -92,9 +92,10 @@ void LatencyLearner::commanded(double time_s, const control::SettleModel& settle
   for (int eye = 0; eye < 2; ++eye) {
     Experiment& x = experiments_[eye];
     const ViewMove move = viewMove(eye, time_s, settle, servos, fx[eye], options_.still_px);
-    if (cv::norm(move.shift_px) < options_.min_view_px) continue;  // this view barely changes
+    if (cv::norm(move.shift_px) < options_.still_px) continue;  // this view does not change
     // A second move before the first showed: the first frame that moves may be either's.
     x.active = false;
+    if (cv::norm(move.shift_px) < options_.min_view_px) continue;  // too small to time
     if (!learn[eye] || !reference_at_rest || !newest_.valid || !move.onset_s) continue;
     x.active = true;
     x.command_s = time_s;

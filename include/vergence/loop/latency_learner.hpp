@@ -33,7 +33,7 @@ struct LatencyLearnerOptions {
   double min_view_px = 4.0;    // moves that turn a view by less teach nothing
   double dead_time_s = 0.005;  // the Maestro's next 10 ms update on average, then the servo
   double timeout_s = 1.0;      // a move that never shows (held by the deadband) is dropped
-  double reapply_s = 0.002;    // a new consensus this far from the applied value is applied
+  double reapply_s = 0.005;    // a new consensus this far from the applied value is applied
 };
 
 struct EyeLatencyLearning {
