@@ -67,13 +67,7 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
 
 // The figure-eight (300 x 150 mm at 600 mm, 100 mm/s, 12 s) after the fixations, RMS px per eye.
 double figureEightRms(SimLoop& sim) {
-  SimTargetConfig motion;
-  motion.motion = SimMotion::FigureEight;
-  motion.position_mm = {0, 0, 600};
-  motion.width_mm = 300;
-  motion.height_mm = 150;
-  motion.speed_mm_s = 100;
-  sim.rig->setTargetMotion(motion);
+  sim.rig->setTargetMotion(testing::figureEightAt600());
   double sum2 = 0;
   const int frames = static_cast<int>(12 * sim.config.cameras.fps);
   for (int i = 0; i < frames; ++i) {

@@ -22,6 +22,17 @@ inline Config steppedConfig(double baseline_mm = 100, const std::string& mode = 
   return config;
 }
 
+// The tests' moving face: a figure-eight of 300 x 150 mm about (0, 0, 600) at `speed_mm_s`.
+inline SimTargetConfig figureEightAt600(double speed_mm_s = 100) {
+  SimTargetConfig motion;
+  motion.motion = SimMotion::FigureEight;
+  motion.position_mm = {0, 0, 600};
+  motion.width_mm = 300;
+  motion.height_mm = 150;
+  motion.speed_mm_s = speed_mm_s;
+  return motion;
+}
+
 struct SimLoop {
   explicit SimLoop(const Config& c)
       : config(c), rig(sim::makeSimulatedRig(c)), loop(config, *rig, nullptr) {}

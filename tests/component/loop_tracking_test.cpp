@@ -29,13 +29,7 @@ void followFigureEight(const std::string& mode, double max_offset_px) {
   SimLoop sim(steppedConfig(100, mode));
   // First convergence on the path's centre (where it starts), then the target moves.
   ASSERT_TRUE(fixateOn(sim.loop, *sim.rig, {0, 0, 600}).converged);
-  SimTargetConfig motion;
-  motion.motion = SimMotion::FigureEight;
-  motion.position_mm = {0, 0, 600};
-  motion.width_mm = 300;
-  motion.height_mm = 150;
-  motion.speed_mm_s = 100;
-  sim.rig->setTargetMotion(motion);
+  sim.rig->setTargetMotion(testing::figureEightAt600());
   double worst = 0, sum2 = 0;
   const int frames = static_cast<int>(20 * sim.config.cameras.fps);
   for (int i = 0; i < frames; ++i) {

@@ -32,6 +32,16 @@ loop::StatusFrame convergedFrame(double exposure_s, double uncertainty_s, double
   return f;
 }
 
+// A gradual-mode watch of the frames after a placement at `placed_s`, read over 4 frames.
+FixationResult watchAfter(ScriptedObserver& observer, double placed_s) {
+  FixationWatch watch;
+  watch.placed_at_s = placed_s;
+  watch.mode = "gradual";
+  watch.limits.max_frames = 200;
+  watch.limits.read_frames = 4;
+  return watchFixation(observer, watch, {});
+}
+
 // A camera of unknown latency stamps frames on arrival: those that arrive in the first third of
 // a second after the placement may still show the old place, where the head had converged.
 TEST(FixationWatch, FramesThatMayShowTheOldPlaceAreNotRead) {
@@ -44,12 +54,7 @@ TEST(FixationWatch, FramesThatMayShowTheOldPlaceAreNotRead) {
   for (double t = placed + 0.35 + period; t < placed + 2; t += period) {
     observer.frames.push_back(convergedFrame(t, 0.35, 640, n++));
   }
-  FixationWatch watch;
-  watch.placed_at_s = placed;
-  watch.mode = "gradual";
-  watch.limits.max_frames = 200;
-  watch.limits.read_frames = 4;
-  const FixationResult r = watchFixation(observer, watch, {});
+  const FixationResult r = watchAfter(observer, placed);
   ASSERT_TRUE(r.converged) << r.failure;
   ASSERT_TRUE(r.depth_mm);
   EXPECT_DOUBLE_EQ(*r.depth_mm, 640);
@@ -63,12 +68,7 @@ TEST(FixationWatch, FramesOfKnownTimingAreReadAsSoonAsTheyAreFresh) {
   for (double t = placed + period; t < placed + 1; t += period) {
     observer.frames.push_back(convergedFrame(t, 0.005, 640, n++));
   }
-  FixationWatch watch;
-  watch.placed_at_s = placed;
-  watch.mode = "gradual";
-  watch.limits.max_frames = 200;
-  watch.limits.read_frames = 4;
-  const FixationResult r = watchFixation(observer, watch, {});
+  const FixationResult r = watchAfter(observer, placed);
   ASSERT_TRUE(r.converged) << r.failure;
   EXPECT_LT(r.time_s, 0.2);
 }
