@@ -386,6 +386,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   measureDepth(faces, exposure);
   converged_ = control::facesOnTarget(faces, context_.cameras, config_.control.converge_tolerance_px);
   control::HeadState head{angles(), rig_.clock().now(), depth_mean_mm_};
+  head.exposure_s = exposure;  // only frames taken at rest reach the controllers yet
   // Only a controller that reads the images gets them (the search's grey images, not a copy).
   const auto command = controller_->wantsImages()
                            ? controller_->updateWithImages(faces, head,

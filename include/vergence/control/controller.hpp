@@ -23,9 +23,24 @@ enum class MovePolicy {
 };
 
 struct HeadState {
+  HeadState() = default;
+  // A head at rest: it was exposed where it was commanded, at `time`.
+  HeadState(const geometry::HeadAngles& commanded, double time,
+            std::optional<double> depth = std::nullopt)
+      : angles(commanded), time_s(time), depth_mm(depth), exposure_s(time),
+        exposure_angles(commanded) {}
+
   geometry::HeadAngles angles;   // commanded (the targets last sent)
   double time_s = 0;
   std::optional<double> depth_mm;  // the latest depth reading, if any
+  // When the frame was exposed and where the joints physically were then, as the settle
+  // model predicts it. On a frame taken at rest these equal `angles`; on one taken while the
+  // horns moved they are where the image was seen from, each with the prediction's one-sigma
+  // (degrees, growing with the joint's speed), so a controller can weight what it sees.
+  double exposure_s = 0;
+  geometry::HeadAngles exposure_angles;
+  std::array<double, 4> exposure_sigma_deg{};  // pan, tilt, left, right; 0 at rest
+  bool moving = false;                          // some joint was predicted in motion
 };
 
 // The frame's grey images (left, right; 8 bit, one channel), for a controller that reads the
