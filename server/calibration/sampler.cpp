@@ -1,6 +1,7 @@
 // Waiting for a converged fixation and averaging the face point over frames at rest.
 #include "vergence/calibration/sampler.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -150,6 +151,23 @@ CalibrationSample glanceAtRest(loop::ControlLoop& loop, const SamplerOptions& op
   return averageAtRest(loop, {options.timeout_s, options.no_face_s, 1, 1}, false, true, {});
 }
 
+// How far the neck has turned from the fixation, and the eyes back against it: what undoes
+// the steps, one cut short included.
+struct Turned {
+  double neck_deg = 0;
+  double eyes_deg = 0;
+};
+
+using Deadline = std::chrono::steady_clock::time_point;
+
+// What is left until the deadline, for one wait of a step: each of its waits has only that.
+SamplerOptions within(const SamplerOptions& options, Deadline deadline) {
+  SamplerOptions left = options;
+  const double seconds = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+  left.timeout_s = std::clamp(seconds, 0.5, options.timeout_s);
+  return left;
+}
+
 // In manual mode: the neck turned by `pan_deg`, arriving from below as the eyes always do, with
 // the eyes turned back as much, then the eyes brought onto the held face point by its pixel
 // offsets (nominal camera: a step or two is enough, and the sample does not need it centred,
@@ -157,16 +175,20 @@ CalibrationSample glanceAtRest(loop::ControlLoop& loop, const SamplerOptions& op
 // on the side it came from: a neck that came down to one step and up to the other turns 16 qus
 // (0.36 deg) less between them than commanded, which the fit read as a neck scale 6 % low.
 CalibrationSample panStep(loop::ControlLoop& loop, const control::ControlContext& nominal,
-                          double pan_deg, const SamplerOptions& options) {
+                          double pan_deg, const SamplerOptions& options, Deadline deadline,
+                          Turned& turned) {
   const JointConfig& pan = nominal.servos.joint(Joint::Pan);
   // Below by twice the configured deadband and more, as the planner's vias: a real one may be larger.
   const double below_deg = (2 * std::ceil(pan.deadband_qus) + 2) / pan.qus_per_degree;
   loop.jog(Joint::Pan, pan_deg - below_deg);
-  glanceAtRest(loop, options);
+  turned.neck_deg += pan_deg - below_deg;
+  glanceAtRest(loop, within(options, deadline));
   loop.jog(Joint::Pan, below_deg);
+  turned.neck_deg += below_deg;
   loop.jog(Joint::Left, -pan_deg);
   loop.jog(Joint::Right, pan_deg);
-  CalibrationSample at = glanceAtRest(loop, options);
+  turned.eyes_deg += pan_deg;
+  CalibrationSample at = glanceAtRest(loop, within(options, deadline));
   for (int refine = 0; refine < 2; ++refine) {
     double worst = 0;
     for (int e = 0; e < 2; ++e) {
@@ -176,9 +198,9 @@ CalibrationSample panStep(loop::ControlLoop& loop, const control::ControlContext
                geometry::vergenceCorrectionDeg(nominal.camera(eye), eye, at.centres[e]));
     }
     if (worst < 1.5) break;
-    at = glanceAtRest(loop, options);
+    at = glanceAtRest(loop, within(options, deadline));
   }
-  return averageAtRest(loop, options, false, true, {});
+  return averageAtRest(loop, within(options, deadline), false, true, {});
 }
 
 }  // namespace
@@ -209,10 +231,10 @@ std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const contr
   };
   const std::string mode = loop.status().mode;
   loop.setMode("manual");
+  Turned turned;
   try {
     // The fixation again, its neck now from below too (where the automatic mode left the neck,
     // it may rest a deadband away), then a step either way.
-    double at_deg = 0;  // the neck's turn from the fixation now
     double longest_s = 0;  // the longest step so far: what the next one may take
     for (double step : {0.0, options.pan_step_deg, -options.pan_step_deg}) {
       // Stay inside the neck's range; a step that would leave it is left out.
@@ -228,19 +250,35 @@ std::vector<CalibrationSample> takePanSteps(loop::ControlLoop& loop, const contr
       const double before_s = elapsed();
       SamplerOptions at = options;
       if (step != 0) at.average_frames = std::min(options.average_frames, options.pan_step_frames);
-      CalibrationSample s = panStep(loop, nominal, step - at_deg, at);
+      // A step has only what is left of the budget, all its waits together: each of them
+      // once had the whole 20 s, and a head slow to settle (a camera of unknown latency) made
+      // a sample answer after 50 s where the client was promised about 20. A step cut short
+      // is left out; those before it stay.
+      const Deadline deadline =
+          std::chrono::steady_clock::now() +
+          std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+              std::chrono::duration<double>(std::max(0.0, options.budget_s - elapsed())));
+      CalibrationSample s;
+      try {
+        s = panStep(loop, nominal, step - turned.neck_deg, at, deadline, turned);
+      } catch (const SampleError& e) {
+        if (e.status() != 504) throw;
+        break;
+      }
       longest_s = std::max(longest_s, elapsed() - before_s);
-      at_deg = step;
       s.point_mm = main.point_mm;
       s.straight_ahead = main.straight_ahead && step == 0;
       s.pan_step_deg = step;
       steps.push_back(s);
     }
     // Back where the fixation was (the automatic mode takes it from there).
-    loop.jog(Joint::Pan, -at_deg);
-    loop.jog(Joint::Left, at_deg);
-    loop.jog(Joint::Right, -at_deg);
+    loop.jog(Joint::Pan, -turned.neck_deg);
+    loop.jog(Joint::Left, turned.eyes_deg);
+    loop.jog(Joint::Right, -turned.eyes_deg);
   } catch (...) {
+    loop.jog(Joint::Pan, -turned.neck_deg);
+    loop.jog(Joint::Left, turned.eyes_deg);
+    loop.jog(Joint::Right, -turned.eyes_deg);
     loop.setMode(mode);
     throw;
   }
