@@ -203,6 +203,18 @@ def proc_sample(pid):
     return rss_mb, len(os.listdir(f"/proc/{pid}/fd")), threads
 
 
+def heap_sample(port):
+    """(heap in use, heap kept free) in MB from the server's /metrics; None when unreadable."""
+    try:
+        with urllib.request.urlopen(f"http://127.0.0.1:{port}/metrics", timeout=5) as answer:
+            text = answer.read().decode()
+    except OSError:
+        return None, None
+    values = dict(re.findall(r"^(vergence_heap_\w+_bytes) (\S+)$", text, re.M))
+    mb = lambda name: round(float(values[name]) / 2**20, 2) if name in values else None
+    return mb("vergence_heap_in_use_bytes"), mb("vergence_heap_free_bytes")
+
+
 def least_squares_slope(xs, ys):
     n = len(xs)
     mean_x, mean_y = sum(xs) / n, sum(ys) / n
@@ -286,14 +298,15 @@ def soak(pid, port, args, csv_path):
 
     rows = []
     header = ("t_s", "rss_mb", "fds", "threads", "streams_open", "events_open", "stream_sessions",
-              "event_sessions", "polls", "failures")
+              "event_sessions", "polls", "failures", "heap_mb", "heap_free_mb")
 
     def sample(phase):
         rss_mb, fds, nthreads = proc_sample(pid)
+        heap_mb, heap_free_mb = heap_sample(port)
         with tally.lock:
             row = (round(time.monotonic() - t0, 1), round(rss_mb, 2), fds, nthreads, tally.open_streams,
                    tally.open_events, tally.counts["stream_sessions"], tally.counts["event_sessions"],
-                   tally.counts["polls"], tally.counts["failures"])
+                   tally.counts["polls"], tally.counts["failures"], heap_mb, heap_free_mb)
         rows.append((phase,) + row)
         print(("%-7s" + " %8s" * len(row)) % ((phase,) + row), flush=True)
 
@@ -338,6 +351,16 @@ def soak(pid, port, args, csv_path):
                            slope < RSS_SLOPE_MB_PER_MIN))
             checks.append((f"rss at the end {flat[-1][1]:.1f} MB vs {flat[0][1]:.1f} MB at {flat[0][0]:.0f} s: "
                            f"{drift:+.1f} MB (within {RSS_END_DRIFT_MB}), peak {peak:.1f} MB", abs(drift) <= RSS_END_DRIFT_MB))
+            # The heap the program holds, by the same measure: what tells a leak from the
+            # allocator's retention when the resident size alone moves.
+            heap = [(r[1], r[11]) for r in rows if r[0] == "load" and r[1] >= FLAT_AFTER_S and r[11] is not None]
+            if len(heap) >= 3:
+                heap_slope = least_squares_slope([t / 60.0 for t, _ in heap], [m for _, m in heap])
+                checks.append((f"heap in use from {FLAT_AFTER_S:.0f} s: {heap[0][1]:.1f} -> {heap[-1][1]:.1f} MB, "
+                               f"slope {heap_slope:+.3f} MB/min (< {RSS_SLOPE_MB_PER_MIN})",
+                               heap_slope < RSS_SLOPE_MB_PER_MIN))
+            else:
+                checks.append(("heap in use: /metrics gave too few samples", False))
     print(f"soak: {tally.counts['stream_sessions']} stream sessions ({tally.counts['stalled_dropped']} stalled past the "
           f"idle timeout and dropped, as designed), {tally.counts['event_sessions']} event sessions, "
           f"{tally.counts['polls']} status polls; samples in {csv_path}")

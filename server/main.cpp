@@ -12,6 +12,7 @@
 
 #include "vergence/app/application.hpp"
 #include "vergence/app/malloc_arenas.hpp"
+#include "vergence/app/process_memory.hpp"
 #include "vergence/app/rig_factory.hpp"
 #include "vergence/config/access_token.hpp"
 #include "vergence/config/config_loader.hpp"
@@ -144,8 +145,17 @@ int main(int argc, char** argv) {
     app.start();
     std::cout << "vergence-server: listening on " << app.url() << std::endl;
     announceToken(config.http, token_origin, app.url());
-    int signal_number = 0;
-    sigwait(&signals, &signal_number);
+    // Housekeeping while waiting for the signal: the arenas' free pages go back to the kernel
+    // now and then (process_memory.hpp), so that the resident size follows what is in use.
+    // In a 10-minute soak without it the resident size rose in steps by 11 MB after the
+    // first minute while streams and event clients came and went.
+    constexpr long kReleaseEveryS = 10;
+    int signal_number = -1;
+    while (signal_number < 0) {
+      const timespec every{kReleaseEveryS, 0};
+      signal_number = sigtimedwait(&signals, nullptr, &every);
+      if (signal_number < 0) vergence::app::releaseFreeMemory();
+    }
     std::cout << "vergence-server: " << (signal_number == SIGINT ? "SIGINT" : "SIGTERM") << ", stopping" << std::endl;
     app.stop();
   } catch (const std::exception& e) {

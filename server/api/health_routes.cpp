@@ -7,6 +7,7 @@
 #include "vergence/api/openapi_doc.hpp"
 #include "vergence/api/routes.hpp"
 #include "vergence/api/status_documents.hpp"
+#include "vergence/app/process_memory.hpp"
 
 namespace vergence::api {
 namespace {
@@ -41,6 +42,11 @@ std::string metricsText(Services& services) {
   metric(out, "vergence_fixations_total", "counter", "Geometric fixations commanded.", double(s.fixations));
   metric(out, "vergence_converged", "gauge", "1 when the fixation has settled on the target.", s.converged ? 1 : 0);
   if (s.depth_mm) metric(out, "vergence_depth_meters", "gauge", "Measured depth of the fixation point.", *s.depth_mm / 1000.0);
+  const app::ProcessMemory memory = app::readProcessMemory();
+  metric(out, "process_resident_memory_bytes", "gauge", "Resident memory size in bytes.", double(memory.resident_bytes));
+  metric(out, "vergence_heap_in_use_bytes", "gauge", "Bytes malloc has handed out and not had back (mmapped chunks included).",
+         double(memory.heap_in_use_bytes));
+  metric(out, "vergence_heap_free_bytes", "gauge", "Free bytes malloc keeps in its arenas for later.", double(memory.heap_free_bytes));
   metric(out, "vergence_stream_clients", "gauge", "MJPEG clients connected.", services.streams.active());
   metric(out, "vergence_stream_clients_refused_total", "counter", "MJPEG clients refused at the cap.", double(services.streams.refused()));
   metric(out, "vergence_event_clients", "gauge", "Server-Sent Events clients connected.", services.events.active());

@@ -138,7 +138,8 @@ TEST_F(ServiceApi, MetricsArePrometheusText) {
   ASSERT_EQ(reply.status, 200);
   EXPECT_EQ(reply.headers.find("Content-Type")->second.rfind("text/plain", 0), 0u);
   for (const char* name : {"vergence_loop_hz", "vergence_detect_seconds", "vergence_frames_dropped_total",
-                           "vergence_stream_clients", "vergence_servo_commands_total", "vergence_jpeg_encodes_total"}) {
+                           "vergence_stream_clients", "vergence_servo_commands_total", "vergence_jpeg_encodes_total",
+                           "process_resident_memory_bytes", "vergence_heap_in_use_bytes", "vergence_heap_free_bytes"}) {
     EXPECT_NE(reply.raw.find(std::string("# TYPE ") + name + " "), std::string::npos) << name;
     EXPECT_NE(reply.raw.find(std::string("\n") + name + " "), std::string::npos) << name;
   }
