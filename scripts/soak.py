@@ -31,6 +31,8 @@ Pass (--check all):
     minute, so 0.5 MB/min catches either, while the allocator's own noise (arenas trimmed and
     regrown as clients come and go) measured well under it (README, "Soak"). The end drift
     catches a step that a slope over noisy samples can hide; 8 MB is under ten raw eye images.
+  - the heap in use (malloc's own figure, from the server's /metrics) has the same slope bound:
+    a resident size that moves while it stays flat is the allocator, a heap that grows is a leak.
 --check fds (the short ctest variant): the failures and the descriptors only; a short run has no
 flat minute to judge memory by.
 Prints a table of the samples and writes them as CSV (default BUILD/soak/soak.csv beside the
