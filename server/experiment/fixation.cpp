@@ -59,6 +59,7 @@ FixationResult watchFixation(LoopObserver& observer, const FixationWatch& watch,
   std::uint64_t last_moves = totalMoves(watch.before);
   bool fresh_seen = false;
   bool fixation_seen = false;  // the frame that issued the first fixation has gone by
+  std::uint64_t fixations_before = watch.before.fixations;  // the fixation awaited is a later one
   int run = 0;                 // settled frames counted towards the reading
   int silent = 0;
   for (int frame = 1; frame <= watch.limits.max_frames; ++frame) {
@@ -96,7 +97,7 @@ FixationResult watchFixation(LoopObserver& observer, const FixationWatch& watch,
       if (watch.on_first_fresh_frame) watch.on_first_fresh_frame();
     }
     if (watch.rule == ReadingRule::AfterFixation && !fixation_seen &&
-        s.fixations > watch.before.fixations) {
+        s.fixations > fixations_before) {
       // This cycle issued the fixation; the reading comes from the frames after it.
       fixation_seen = true;
       run = 0;
@@ -105,6 +106,17 @@ FixationResult watchFixation(LoopObserver& observer, const FixationWatch& watch,
     if (watch.rule == ReadingRule::AfterFixation && fixation_seen) {
       // Read as the seed did, after the one fixation, whether or not it reached the target;
       // averaged over the settled frames until the next command.
+      if (!(s.faces[0] && s.faces[1])) {
+        // No depth is measured without the face in both eyes: the status still shows the
+        // last one, from before the fixation. (At 15 cm on a 250 mm baseline each eye sees
+        // the face 40 degrees from the side, and the detector can lose it after the move: the
+        // protocol read 52.7 cm there, the approach's depth.) The reading waits for the next
+        // fixation that keeps the face in view.
+        fixation_seen = false;
+        fixations_before = s.fixations;
+        run = 0;
+        continue;
+      }
       if (commanded || ++run > watch.limits.read_frames) {
         result.frames = frame;
         takeReading(result, *observed, watch.placed_at_s);

@@ -73,5 +73,44 @@ TEST(FixationWatch, FramesOfKnownTimingAreReadAsSoonAsTheyAreFresh) {
   EXPECT_LT(r.time_s, 0.2);
 }
 
+// Geometric mode reads after its fixation; with the face lost by one eye after it, no depth
+// is measured and the status still carries the last one (from the approach): the reading waits
+// for the next fixation that keeps the face in both eyes.
+TEST(FixationWatch, AFixationThatLosesTheFaceIsNotReadAndTheNextOneIs) {
+  ScriptedObserver observer;
+  const double placed = 10.0, period = 1.0 / 30;
+  std::uint64_t n = 1, fixations = 0, moves = 0;
+  const auto frame = [&](bool both, double depth_mm, bool fixate) {
+    loop::StatusFrame f = convergedFrame(placed + period * static_cast<double>(n), 0.005, depth_mm, n);
+    ++n;
+    f.status.mode = "geometric";
+    f.status.converged = false;
+    f.status.faces[0] = loop::FaceBox{};
+    if (both) f.status.faces[1] = loop::FaceBox{};
+    if (fixate) {
+      ++fixations;
+      ++moves;
+    }
+    f.status.fixations = fixations;
+    f.status.servos[2].moves = moves;
+    observer.frames.push_back(f);
+  };
+  frame(true, 527, true);  // the fixation, from the approach's faces
+  for (int i = 0; i < 6; ++i) frame(false, 527, false);  // the right eye lost the face
+  frame(true, 160, true);  // found again: the next fixation
+  for (int i = 0; i < 6; ++i) frame(true, 150, false);
+  FixationWatch watch;
+  watch.placed_at_s = placed;
+  watch.mode = "geometric";
+  watch.rule = ReadingRule::AfterFixation;
+  watch.limits.max_frames = 200;
+  watch.limits.read_frames = 4;
+  const FixationResult r = watchFixation(observer, watch, {});
+  ASSERT_TRUE(r.converged) << r.failure;
+  ASSERT_TRUE(r.depth_mm);
+  EXPECT_DOUBLE_EQ(*r.depth_mm, 150);
+  EXPECT_EQ(r.fixations, 2u);
+}
+
 }  // namespace
 }  // namespace vergence::experiment
