@@ -302,6 +302,14 @@ function cameraTiming(camera) {
   return `${latency} ${String(camera.timestamp_source).replace('_', ' ')}`;
 }
 
+// What the loop's latency learning rests on, for the timing's tooltip.
+function learntFrom(learning) {
+  if (!learning || !learning.learning) return '';
+  if (learning.high_ms == null) return `, learning (${learning.moves} moves so far)`;
+  return `, learnt from ${learning.agreeing} of ${learning.moves} moves: ` +
+    `${fmt(learning.low_ms, 0)}-${fmt(learning.high_ms, 0)} ms`;
+}
+
 function updateSystem(s) {
   $('sys-loop').textContent = `${fmt(s.loop_hz, 1)} Hz`;
   $('sys-detect').textContent = `${fmt(s.detect_ms, 1)} ms`;
@@ -311,7 +319,8 @@ function updateSystem(s) {
   $('sys-timing').textContent = c.left ? `${cameraTiming(c.left)} / ${cameraTiming(c.right)}` : '–';
   $('sys-timing').title = c.left
     ? ['left', 'right'].map((eye) => `${eye}: ${c[eye].timestamp_source} (${c[eye].timestamp_detail}), ` +
-        `latency ${c[eye].latency_origin}, ±${fmt(c[eye].timing_uncertainty_ms, 0)} ms`).join('\n')
+        `latency ${c[eye].latency_origin}, ±${fmt(c[eye].timing_uncertainty_ms, 0)} ms` +
+        learntFrom(c[eye].latency_learning)).join('\n')
     : '';
   $('sys-dropped').textContent = `${s.frames_dropped ?? '–'}`;
   const sc = s.servo_controller || {};

@@ -498,6 +498,18 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.last_command = last_command_;
   s.last_command_s = last_command_s_;
   s.cameras = rig_.cameras().status();
+  for (int eye = 0; eye < 2; ++eye) {
+    const EyeLatencyLearning learning = latency_.learning(eye);
+    LatencyLearningStatus& l = s.latency_learning[eye];
+    l.learning = latency_ours_[eye];
+    l.moves = learning.moves;
+    if (learning.consensus) {
+      l.agreeing = learning.consensus->agreeing;
+      l.low_ms = 1000.0 * learning.consensus->low_s;
+      l.high_ms = 1000.0 * learning.consensus->latency_s;
+    }
+    if (learning.applied_s) l.applied_ms = 1000.0 * *learning.applied_s;
+  }
   s.frames_dropped = s.cameras.left.dropped + s.cameras.right.dropped;
   s.servo_controller = rig_.servos().status();
   s.stored_limits = readback_.limits();

@@ -39,6 +39,12 @@ nlohmann::json cameraJson(const rig::CameraState& c) {
           {"last_failure", c.last_failure}};
 }
 
+nlohmann::json latencyLearningJson(const LatencyLearningStatus& l) {
+  return {{"learning", l.learning},          {"moves", l.moves},
+          {"agreeing", l.agreeing},          {"low_ms", orNull(l.low_ms)},
+          {"high_ms", orNull(l.high_ms)},    {"applied_ms", orNull(l.applied_ms)}};
+}
+
 nlohmann::json storedLimitJson(const StoredLimit& l) {
   return {{"joint", jointName(l.joint)},        {"channel", l.channel},
           {"side", l.upper ? "max" : "min"},      {"limit_qus", l.limit_qus},
@@ -84,6 +90,9 @@ nlohmann::json toJson(const LoopStatus& s) {
     fixation = {{"x", (*s.fixation_mm)[0]}, {"y", (*s.fixation_mm)[1]}, {"z", (*s.fixation_mm)[2]}};
   }
   const rig::ServoControllerStatus& sc = s.servo_controller;
+  nlohmann::json left_camera = cameraJson(s.cameras.left), right_camera = cameraJson(s.cameras.right);
+  left_camera["latency_learning"] = latencyLearningJson(s.latency_learning[0]);
+  right_camera["latency_learning"] = latencyLearningJson(s.latency_learning[1]);
   return {
       {"mode", s.mode},
       {"converged", s.converged},
@@ -109,8 +118,8 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"last_command_s", s.last_command_s},
       {"match_score", orNull(s.match_score)},
       {"cameras",
-       {{"left", cameraJson(s.cameras.left)},
-        {"right", cameraJson(s.cameras.right)},
+       {{"left", left_camera},
+        {"right", right_camera},
         {"skew_ms", 1000.0 * s.cameras.last_skew_s},
         {"simulated", s.cameras.simulated}}},
       {"servo_controller", servoControllerJson(sc, s.stored_limits)},

@@ -48,6 +48,20 @@ TEST(LoopLatencyLearning, ALatencyNobodyToldIsLearntOnTheSafeSide) {
       EXPECT_LE(learnt_ms, latency_ms + 50);
       EXPECT_LT(camera->timing_uncertainty_s, 0.01);
     }
+    // The status says what the value rests on: the agreeing moves and their range, whose top
+    // is what was applied.
+    const loop::LoopStatus status = sim.loop.status();
+    for (int eye = 0; eye < 2; ++eye) {
+      const loop::LatencyLearningStatus& l = status.latency_learning[eye];
+      const rig::CameraState& camera = eye == 0 ? status.cameras.left : status.cameras.right;
+      EXPECT_TRUE(l.learning);
+      EXPECT_GE(l.agreeing, 3u);
+      EXPECT_LE(l.agreeing, l.moves);
+      ASSERT_TRUE(l.low_ms && l.high_ms && l.applied_ms);
+      EXPECT_LE(*l.low_ms, *l.high_ms);
+      ASSERT_TRUE(camera.latency_s);
+      EXPECT_DOUBLE_EQ(*l.applied_ms, 1000 * *camera.latency_s);
+    }
   }
 }
 
@@ -56,6 +70,8 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
   fixateAround(told);
   EXPECT_EQ(told.loop.status().cameras.left.latency_origin, rig::LatencyOrigin::Configured);
   EXPECT_DOUBLE_EQ(*told.loop.status().cameras.left.latency_s, 0.120);
+  EXPECT_FALSE(told.loop.status().latency_learning[0].learning);
+  EXPECT_FALSE(told.loop.status().latency_learning[0].applied_ms);
 
   Config exact = steppedConfig(100, "geometric");  // the simulator's exposure stamps
   exact.sim.latency_ms = 100;

@@ -44,6 +44,17 @@ struct DepthSample {
   std::optional<double> seed_depth_mm;  // Algorithm 4 from the servo angles
 };
 
+// What the loop's latency learning (latency_learner.hpp) knows of one camera: the moves its
+// vote holds, the range most of them agree on, and what it applied.
+struct LatencyLearningStatus {
+  bool learning = false;       // the camera's latency is the learner's to set
+  std::uint64_t moves = 0;     // moves in the vote
+  std::uint64_t agreeing = 0;  // of those, the ones the consensus rests on
+  std::optional<double> low_ms;   // the consensus: the latency is above this
+  std::optional<double> high_ms;  // and at most this (what is applied: too long is the safe side)
+  std::optional<double> applied_ms;
+};
+
 struct LoopStatus {
   std::string mode;
   bool converged = false;
@@ -71,6 +82,7 @@ struct LoopStatus {
   double last_command_s = 0;         // when targets were last sent (rig clock)
   std::optional<double> match_score; // stereo patch correlation when disparity was refined
   rig::StereoCameraStatus cameras;
+  std::array<LatencyLearningStatus, 2> latency_learning{};  // left, right
   rig::ServoControllerStatus servo_controller;  // read live, even while the loop is stuck
   std::vector<StoredLimit> stored_limits;       // the Maestro clamps these joints
 
