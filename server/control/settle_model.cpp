@@ -117,6 +117,13 @@ double SettleModel::speedAt(Joint joint, double time_s) const {
   return std::abs(positionAt(joint, time_s + h) - positionAt(joint, time_s - h)) / (2 * h);
 }
 
+double SettleModel::lagQus(Joint joint, double time_s, double slowdown) const {
+  const Move& m = *moveAt(static_cast<int>(joint), time_s);
+  const double elapsed = time_s - m.start_s;
+  const double lag = progress(m, elapsed) - progress(m, elapsed / std::max(1.0, slowdown));
+  return std::abs(m.to - m.from) * lag;
+}
+
 double SettleModel::spreadQus(Joint joint, double from_s, double to_s) const {
   if (to_s < from_s) std::swap(from_s, to_s);
   // Each move is monotonic and the next starts where the last one was: the extremes lie at

@@ -29,8 +29,32 @@ FrameMotion frameMotion(const control::SettleModel& settle, const ExposureWindow
     m.speed_qus_s[i] = settle.speedAt(joint, m.exposure_s);
     // Half the travel over the window, as a spread either side of the estimate.
     m.sigma_qus[i] = m.at_rest ? 0.0 : 0.5 * settle.spreadQus(joint, from - jitter, to + jitter);
+    // The slower horn lags most at the window's start (the earliest it may have been exposed).
+    m.model_error_qus[i] =
+        m.at_rest ? 0.0
+                  : std::max(settle.lagQus(joint, from, kSlowestServoFactor),
+                             settle.lagQus(joint, m.exposure_s, kSlowestServoFactor));
   }
   return m;
+}
+
+ExposurePose exposurePose(const control::ControlContext& context, const FrameMotion& motion) {
+  ExposurePose pose;
+  pose.moving = !motion.at_rest;
+  std::array<double, 4> angle{};
+  for (Joint joint : kAllJoints) {
+    const int i = static_cast<int>(joint);
+    angle[i] = context.angleOf(joint, motion.position_qus[i]);
+    if (!pose.moving) continue;
+    // Half a quantum: the Maestro's pulses are whole quarter-microseconds.
+    const double sigma_qus = motion.sigma_qus[i] + motion.model_error_qus[i] + 0.5;
+    pose.sigma_deg[i] = sigma_qus / context.qusPerDegree(joint);
+  }
+  pose.angles.pan_deg = angle[static_cast<int>(Joint::Pan)];
+  pose.angles.tilt_deg = angle[static_cast<int>(Joint::Tilt)];
+  pose.angles.left_deg = angle[static_cast<int>(Joint::Left)];
+  pose.angles.right_deg = angle[static_cast<int>(Joint::Right)];
+  return pose;
 }
 
 }  // namespace vergence::loop

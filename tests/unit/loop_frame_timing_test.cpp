@@ -50,6 +50,32 @@ TEST(FrameTiming, AnUncertainExposureIsNotAtRestWhateverItsStampSays) {
   EXPECT_TRUE(frameMotion(model, {1.4, 0.25}).at_rest);
 }
 
+// The model's own error: where a horn kSlowestServoFactor times slower than configured would be.
+// A frame the model places on the target inside the settle margin is not certain then.
+TEST(FrameTiming, ASlowerHornsLagIsTheModelsErrorAndWidensThePose) {
+  const auto model = movedAt(1.0, 448);  // 20 ms of slew at the configured 500 deg/s
+  const FrameMotion settling = frameMotion(model, {1.05, 0});
+  ASSERT_FALSE(settling.at_rest);
+  // 50 ms in, a horn four times slower has covered 12.5 ms of the 20: 5/8 of the way.
+  EXPECT_NEAR(settling.model_error_qus[2], 448 * (1 - 12.5 / 20), 1);
+  EXPECT_EQ(settling.model_error_qus[0], 0);  // pan did not move
+  EXPECT_EQ(frameMotion(model, {1.2, 0}).model_error_qus[2], 0);
+
+  Config config;
+  const auto context = control::ControlContext::fromConfig(config);
+  const ExposurePose pose = exposurePose(context, settling);
+  EXPECT_TRUE(pose.moving);
+  EXPECT_NEAR(pose.angles.left_deg, context.angleOf(Joint::Left, 5984 + 448), 1e-9);
+  EXPECT_NEAR(pose.sigma_deg[2],
+              (settling.sigma_qus[2] + settling.model_error_qus[2] + 0.5) /
+                  context.qusPerDegree(Joint::Left),
+              1e-9);
+  // At rest the angles are exact.
+  const ExposurePose rest = exposurePose(context, frameMotion(model, {1.2, 0}));
+  EXPECT_FALSE(rest.moving);
+  EXPECT_EQ(rest.sigma_deg[2], 0);
+}
+
 TEST(FrameTiming, BothEyesStampsAndTheirSkewMakeTheWindow) {
   const ExposureWindow w = exposureOf(1.0, 0.005, 1.02, 0.01);
   EXPECT_NEAR(w.exposure_s, 1.01, 1e-12);

@@ -42,6 +42,10 @@ class SettleModel {
   double spreadQus(Joint joint, double from_s, double to_s) const;
   // The joint's modelled speed at a time (qus/s, unsigned).
   double speedAt(Joint joint, double time_s) const;
+  // How far behind the modelled position a horn `slowdown` times slower than modelled would
+  // be at a time (qus, unsigned): the model's error on a head whose servos are slower than
+  // configured, which is largest mid-move and nothing once even the slower horn has arrived.
+  double lagQus(Joint joint, double time_s, double slowdown) const;
 
   // Seconds for one joint to travel `distance_qus` under its limits (no margin).
   static double travelTimeS(const JointConfig& joint, double distance_qus);
