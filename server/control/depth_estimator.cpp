@@ -67,4 +67,32 @@ std::optional<DepthReading> estimateDepth(const ControlContext& context,
   return reading;
 }
 
+std::optional<double> poseDepthSigmaMm(const ControlContext& context,
+                                       const geometry::HeadAngles& angles,
+                                       const vision::StereoFaces& faces,
+                                       const std::array<double, 4>& sigma_deg) {
+  if (!faces.both()) return std::nullopt;
+  const cv::Vec3d left_ray = context.camera(geometry::Eye::Left).pixelToRay(faces.eyes[0]->centre);
+  const cv::Vec3d right_ray =
+      context.camera(geometry::Eye::Right).pixelToRay(faces.eyes[1]->centre);
+  const auto hit = geometry::triangulateRays(context.head, angles, left_ray, right_ray);
+  if (!hit) return std::nullopt;
+  double variance = 0;
+  for (Joint joint : kAllJoints) {
+    const double sigma = sigma_deg[static_cast<int>(joint)];
+    if (sigma <= 0) continue;
+    geometry::HeadAngles moved = angles;
+    switch (joint) {
+      case Joint::Pan: moved.pan_deg += sigma; break;
+      case Joint::Tilt: moved.tilt_deg += sigma; break;
+      case Joint::Left: moved.left_deg += sigma; break;
+      case Joint::Right: moved.right_deg += sigma; break;
+    }
+    const auto other = geometry::triangulateRays(context.head, moved, left_ray, right_ray);
+    if (!other) return std::nullopt;
+    variance += (other->depth_mm - hit->depth_mm) * (other->depth_mm - hit->depth_mm);
+  }
+  return std::sqrt(variance);
+}
+
 }  // namespace vergence::control

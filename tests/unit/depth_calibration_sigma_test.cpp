@@ -68,5 +68,22 @@ TEST(DepthCalibrationSigma, OffsetsThatMoveTogetherLeaveTheVergenceAlone) {
             0.05 * std::max(a->calibration_sigma_mm, b->calibration_sigma_mm));
 }
 
+// A frame taken while the horns moved: the angles are known to their pose sigma only. One eye's
+// sigma moves the vergence by itself (depth^2 / b per radian), and nothing is added at rest.
+TEST(DepthPoseSigma, AVergenceEyesSigmaGrowsWithTheSquareOfTheDepth) {
+  const ControlContext context = testing::defaultContext(100);
+  const double sigma_deg = 0.05;
+  for (double depth : {300.0, 1000.0}) {
+    const Fixation f = fixate(context, depth);
+    EXPECT_EQ(poseDepthSigmaMm(context, f.angles, f.faces, {0, 0, 0, 0}).value_or(-1), 0.0);
+    const auto left = poseDepthSigmaMm(context, f.angles, f.faces, {0, 0, sigma_deg, 0});
+    const auto both = poseDepthSigmaMm(context, f.angles, f.faces, {0, 0, sigma_deg, sigma_deg});
+    ASSERT_TRUE(left && both);
+    const double expected = depth * depth / 100.0 * sigma_deg * kDegToRad;
+    EXPECT_NEAR(*left, expected, 0.05 * expected) << depth;
+    EXPECT_NEAR(*both, std::sqrt(2.0) * *left, 0.05 * *left) << depth;  // independent eyes
+  }
+}
+
 }  // namespace
 }  // namespace vergence::control

@@ -44,4 +44,13 @@ double calibrationDepthSigmaMm(const ControlContext& context, const geometry::He
                                const cv::Vec3d& left_ray, const cv::Vec3d& right_ray,
                                const VergenceCovariance& covariance);
 
+// One sigma of a depth from the joints' angles being known only to `sigma_deg` (pan, tilt, left,
+// right; a frame taken while the horns moved): each joint's share by re-triangulating with it
+// moved by its sigma, the shares independent. 0 when every sigma is 0; nullopt when a moved
+// joint's rays no longer meet.
+std::optional<double> poseDepthSigmaMm(const ControlContext& context,
+                                       const geometry::HeadAngles& angles,
+                                       const vision::StereoFaces& faces,
+                                       const std::array<double, 4>& sigma_deg);
+
 }  // namespace vergence::control
