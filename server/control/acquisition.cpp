@@ -47,9 +47,9 @@ std::optional<ControlCommand> Acquisition::searchAlongRay(geometry::Eye eye,
   const cv::Vec3d ray = context_.camera(eye).pixelToRay(face.centre);
   for (std::size_t tries = 0; tries < depths.size(); ++tries) {
     const double depth = depths[ray_try_++ % depths.size()];
-    const auto point = context_.head.pointOnRayAtDepth(head.angles, eye, ray, depth);
+    const auto point = context_.head.pointOnRayAtDepth(head.exposure_angles, eye, ray, depth);
     if (!point) continue;
-    const auto angles = aimAt(context_, *point, head.angles);
+    const auto angles = aimAt(context_, *point, head.exposure_angles);
     if (!angles) continue;
     ControlCommand command;
     command.angles = *angles;
@@ -73,6 +73,10 @@ std::optional<ControlCommand> Acquisition::sweep(const HeadState& head) {
 
 std::optional<ControlCommand> Acquisition::update(const vision::StereoFaces& faces,
                                                   const HeadState& head) {
+  // A search's step is taken from a frame at rest: mid-move the frame shows the way to the last
+  // pose, and taking one would skip that pose (a sweep) or try the next depth before the last
+  // one was seen (a ray search). Nothing is counted either: the grace is in frames at rest.
+  if (head.moving) return std::nullopt;
   for (int eye = 0; eye < 2; ++eye) {
     if (!faces.eyes[eye]) continue;
     missing_frames_ = 0;

@@ -60,8 +60,8 @@ int FuzzyController::windowPx(const vision::StereoFaces& faces) const {
 FuzzyVergence FuzzyController::vergence(const EyeImages& images, const vision::StereoFaces& faces,
                                         const HeadState& head) const {
   FuzzyVergence out;
-  const auto gaze = geometry::seedDepthFromVergence(context_.head.baselineMm(),
-                                                    head.angles.left_deg, head.angles.right_deg);
+  const auto gaze = geometry::seedDepthFromVergence(
+      context_.head.baselineMm(), head.exposure_angles.left_deg, head.exposure_angles.right_deg);
   out.gaze_depth_mm = std::min(kFarthestMm, gaze.value_or(kFarthestMm));
   vision::CentralCorrelationParams params;
   params.window_px = windowPx(faces);
@@ -111,10 +111,12 @@ std::optional<ControlCommand> FuzzyController::step(const vision::StereoFaces& f
   ControlCommand command;
   command.reason = "fuzzy";
   geometry::HeadAngles& a = command.angles;
-  a = head.angles;
+  // Steps from where the eyes were when the images were taken (mid-move, not yet the targets).
+  const geometry::HeadAngles& seen_from = head.exposure_angles;
+  a = seen_from;
   // Total vergence and the eyes' common direction (positive right); the eyes are set from both.
-  const double total = head.angles.left_deg + head.angles.right_deg + step_deg;
-  double common = 0.5 * (head.angles.left_deg - head.angles.right_deg);
+  const double total = seen_from.left_deg + seen_from.right_deg + step_deg;
+  double common = 0.5 * (seen_from.left_deg - seen_from.right_deg);
   if (version.seen) {
     common += version.horizontal_deg;
     // The neck takes the version when it is worth a move of its own; the eyes keep what is
@@ -124,12 +126,13 @@ std::optional<ControlCommand> FuzzyController::step(const vision::StereoFaces& f
       a.pan_deg += common;
       common = 0;
     }
-    a.tilt_deg = head.angles.tilt_deg - version.vertical_deg;
+    a.tilt_deg = seen_from.tilt_deg - version.vertical_deg;
   }
   a.left_deg = 0.5 * total + common;
   a.right_deg = 0.5 * total - common;
+  // Decisive only from a frame at rest: mid-move the face is off because the tilt is on its way.
   command.policy[static_cast<int>(Joint::Tilt)] =
-      tilt_off ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
+      tilt_off && !head.moving ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
   return command;
 }
 

@@ -34,7 +34,11 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
   ControlCommand command;
   command.fixation = true;
   command.reason = "fixate";
-  const auto hit = geometry::triangulateRays(context_.head, head.angles,
+  // The rays as the eyes saw them: from where the joints were at the exposure (on a frame taken
+  // while moving, not yet where they were sent), so the aim is absolute and a move under way
+  // is not asked for twice.
+  const geometry::HeadAngles& seen_from = head.exposure_angles;
+  const auto hit = geometry::triangulateRays(context_.head, seen_from,
                                              context_.camera(geometry::Eye::Left).pixelToRay(left.centre),
                                              context_.camera(geometry::Eye::Right).pixelToRay(right.centre));
   // Per axis: an eye horizontally, tilt vertically, off by more than tolerance / sqrt(2) must
@@ -46,10 +50,10 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
   const bool tilt_off = std::abs(0.5 * ((left.centre.y - left_centre.y) +
                                         (right.centre.y - right_centre.y))) > axis_tolerance;
   std::optional<geometry::HeadAngles> angles;
-  if (hit) angles = aimAt(context_, hit->point_mm, head.angles, {true, !tilt_off});
+  if (hit) angles = aimAt(context_, hit->point_mm, seen_from, {true, !tilt_off});
   if (!angles) {
     // Rays that do not meet ahead (parallel, or a wrong pairing): each eye its own angle.
-    angles = head.angles;
+    angles = seen_from;
     angles->left_deg += geometry::vergenceCorrectionDeg(context_.camera(geometry::Eye::Left),
                                                         geometry::Eye::Left, left.centre);
     angles->right_deg += geometry::vergenceCorrectionDeg(context_.camera(geometry::Eye::Right),
@@ -60,11 +64,13 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
     const double vertical =
         0.5 * (context_.camera(geometry::Eye::Left).verticalAngle(left.centre) +
                context_.camera(geometry::Eye::Right).verticalAngle(right.centre));
-    angles->tilt_deg = head.angles.tilt_deg - vertical * 180.0 / M_PI;
+    angles->tilt_deg = seen_from.tilt_deg - vertical * 180.0 / M_PI;
   }
   command.angles = *angles;
-  const auto decisiveIf = [](bool off) {
-    return off ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
+  // Only a frame taken at rest says the eye is off: mid-move the face is off-centre because the
+  // eye has not arrived yet, and a decisive move there would overshoot a move already under way.
+  const auto decisiveIf = [&head](bool off) {
+    return off && !head.moving ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
   };
   command.policy[static_cast<int>(Joint::Pan)] = MovePolicy::HoldIfSmall;
   command.policy[static_cast<int>(Joint::Tilt)] =
@@ -80,6 +86,9 @@ std::optional<ControlCommand> GeometricController::update(const vision::StereoFa
                                                           const HeadState& head) {
   const bool on_command = context_.control.geometric_trigger == GeometricTrigger::OnCommand;
   if (on_command && !fixation_requested_) return std::nullopt;
+  // The fixation asked for (the seed's space key, its depth protocol) is taken from a frame at
+  // rest, as the seed took it: one decisive move from where the head stands.
+  if (on_command && head.moving) return std::nullopt;
   if (!faces.both()) return acquisition_.update(faces, head);
   acquisition_.found();
   if (!on_command && facesOnTarget(faces, context_.cameras, context_.control.converge_tolerance_px)) {
