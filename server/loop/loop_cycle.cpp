@@ -14,6 +14,7 @@
 #include "vergence/geometry/joint_mapping.hpp"
 #include "vergence/geometry/triangulation.hpp"
 #include "vergence/log/log.hpp"
+#include "vergence/loop/frame_timing.hpp"
 
 namespace vergence::loop {
 
@@ -260,14 +261,17 @@ void LoopCycle::shiftTracks(const vision::StereoFaces& faces, const geometry::He
   finder_.shift(shifts, 3.0 + 0.1 * largest);
 }
 
-void LoopCycle::apply(const control::ControlCommand& command, const vision::StereoFaces& faces) {
+// `seen_from`: where the head looked from when the faces were seen (the commanded angles at
+// rest, the predicted ones on a frame taken while moving): the tracks shift from there.
+void LoopCycle::apply(const control::ControlCommand& command, const vision::StereoFaces& faces,
+                      const geometry::HeadAngles& seen_from) {
   const control::MovePlan plan = control::planMove(context_, targets_, command, approach_);
   for (int i = 0; i < 4; ++i) {
     joints_[i].at_limit = plan.at_limit[i];
     joints_[i].below_deadband = plan.below_deadband[i];
   }
   if (plan.empty()) return;
-  const geometry::HeadAngles from = angles();
+  const geometry::HeadAngles from = seen_from;
   send(plan.now);
   keepPendingReturn(plan);
   approach_ = plan.approach;
@@ -276,20 +280,51 @@ void LoopCycle::apply(const control::ControlCommand& command, const vision::Ster
   last_command_ = command.reason;
 }
 
-void LoopCycle::measureDepth(const vision::StereoFaces& faces, double time_s) {
-  const auto reading = control::estimateDepth(context_, angles(), faces, calibration_.vergence_covariance);
+// At rest, the reading from the commanded angles, averaged with the others since the move.
+// On a frame taken while moving, from the predicted angles, its sigma widened by theirs: it
+// stands in only until the first reading at rest (which drops the moving ones, so the depth of a
+// fixation is the still frames' alone, as before), weighted by its sigma among the other moving
+// ones, and not at all when the angles leave the depth too uncertain.
+void LoopCycle::measureDepth(const vision::StereoFaces& faces, const control::HeadState& head,
+                             double time_s) {
+  auto reading =
+      control::estimateDepth(context_, head.exposure_angles, faces, calibration_.vergence_covariance);
   if (!reading) return;
+  if (head.moving) {
+    const auto pose_sigma =
+        control::poseDepthSigmaMm(context_, head.exposure_angles, faces, head.exposure_sigma_deg);
+    if (!pose_sigma || *pose_sigma > kMostMovingDepthShare * reading->depth_mm) return;
+    if (!readings_.empty() && !readings_.back().moving) return;  // one at rest already
+    reading->sigma_mm = std::hypot(reading->sigma_mm, *pose_sigma);
+  } else if (!readings_.empty() && readings_.back().moving) {
+    readings_.clear();
+  }
   depth_ = reading;
-  readings_.push_back(reading->depth_mm);
+  readings_.push_back({reading->depth_mm, reading->sigma_mm, head.moving});
   if (readings_.size() > kDepthAverage) readings_.erase(readings_.begin());
-  // While the fixation holds, the mean of its readings: the jitter averages out.
-  depth_mean_mm_ = std::accumulate(readings_.begin(), readings_.end(), 0.0) /
-                   static_cast<double>(readings_.size());
+  depth_mean_mm_ = meanDepth(readings_);
   std::lock_guard lock(status_mutex_);
   history_.push_back({time_s, *depth_mean_mm_, reading->sigma_mm, reading->seed_depth_mm});
   while (history_.size() > static_cast<std::size_t>(std::max(1, config_.control.depth_history))) {
     history_.pop_front();
   }
+}
+
+// While the fixation holds, the mean of its readings: the jitter averages out. Readings at rest
+// share one sigma and take the plain mean; moving ones are weighted by their own.
+double LoopCycle::meanDepth(const std::vector<DepthReadingSample>& readings) {
+  if (!readings.back().moving) {
+    double sum = 0;
+    for (const auto& r : readings) sum += r.depth_mm;
+    return sum / static_cast<double>(readings.size());
+  }
+  double weighted = 0, weights = 0;
+  for (const auto& r : readings) {
+    const double w = 1.0 / std::max(1e-6, r.sigma_mm * r.sigma_mm);
+    weighted += w * r.depth_mm;
+    weights += w;
+  }
+  return weighted / weights;
 }
 
 void LoopCycle::updateTarget(const vision::StereoFaces& faces) {
@@ -333,6 +368,56 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
                frame.right.timestamp_s - frame.right.timing_uncertainty_s);
 }
 
+// Where the head looked from when the frame was exposed: the settle model's prediction, with
+// the timing's and the model's uncertainty (frame_timing.hpp). A frame exposed before the last
+// command (a camera's latency) is placed where the head rested then.
+ExposurePose LoopCycle::poseAt(const rig::StereoFrame& frame) const {
+  const FrameMotion motion = frameMotion(
+      settle_, exposureOf(frame.left.timestamp_s, frame.left.timing_uncertainty_s,
+                          frame.right.timestamp_s, frame.right.timing_uncertainty_s));
+  return exposurePose(context_, motion);
+}
+
+// A frame taken while the horns moved is measured and controlled from only when its pose is
+// certain: its camera says when it was exposed (a learnt or unknown latency does not), the
+// pulses are the loop's own (no read-back under way, no second half of a decisive move to
+// send first), and every joint is placed to within a fraction of the convergence tolerance,
+// so that the pose's error cannot turn into a move of its own. Everything else waits for rest.
+bool LoopCycle::poseCertain(const rig::StereoFrame& frame, const ExposurePose& pose,
+                            bool return_pending_allowed) const {
+  const double timing_uncertainty =
+      std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
+  if (timing_uncertainty >= kUncertainTimingS || readback_.confirming() ||
+      (pending_return_ && !return_pending_allowed)) {
+    return false;
+  }
+  constexpr double kDegPerRad = 180.0 / M_PI;
+  const double px_per_deg = std::max(context_.camera(geometry::Eye::Left).fx(),
+                                     context_.camera(geometry::Eye::Right).fx()) /
+                            kDegPerRad;
+  const double largest_deg = *std::max_element(pose.sigma_deg.begin(), pose.sigma_deg.end());
+  return largest_deg * px_per_deg <= kMovingSigmaShareOfTolerance * config_.control.converge_tolerance_px;
+}
+
+// Every horn is modelled on its target at the exposure (not merely on its way).
+bool LoopCycle::atTargets(double exposure_s) const {
+  for (Joint joint : kAllJoints) {
+    const int i = static_cast<int>(joint);
+    if (std::abs(settle_.positionAt(joint, exposure_s) - targets_[i]) >= 0.5) return false;
+  }
+  return true;
+}
+
+// The second half of a decisive move (move_planner.hpp): it completes the same move, so the
+// faces still go where apply() said.
+void LoopCycle::sendReturn() {
+  const rig::JointPositions back = *pending_return_;
+  pending_return_.reset();
+  const auto expected = still_expected_;
+  send(back);
+  still_expected_ = expected;
+}
+
 void LoopCycle::process(const rig::StereoFrame& frame) {
   ++received_;
   learnLatency(frame);
@@ -348,57 +433,74 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     adopt(*actual);
   }
   // Frames exposed while the horns may still move show the head somewhere it is not
-  // commanded to be, and until the pulses are read back it may not be where it was sent:
-  // stream them, do not control from them. A frame whose timing is uncertain may have been
-  // exposed as early as its uncertainty says: it counts as still only if even then the horns
-  // had arrived. (The image's own check below cannot tell a small move's stale frames from
-  // fresh ones: both stand still. Taken at their stamp, a head 150 ms late behind its
-  // stamps made 17 qus tilt steps on frames from before the last one and hunted for 25 s.)
+  // commanded to be, and until the pulses are read back it may not be where it was sent.
+  // A frame whose timing is uncertain may have been exposed as early as its uncertainty says:
+  // it counts as still only if even then the horns had arrived. (The image's own check below
+  // cannot tell a small move's stale frames from fresh ones: both stand still. Taken at their
+  // stamp, a head 150 ms late behind its stamps made 17 qus tilt steps on frames from before
+  // the last one and hunted for 25 s.) A moving frame whose pose is certain is measured
+  // against the predicted angles; the others are streamed, not controlled from.
   const double timing_uncertainty =
       std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
-  if (!settle_.settledAt(exposure - timing_uncertainty) || readback_.confirming()) {
-    ++skipped_;
-    publish(frame, exposure, false);
-    return;
+  const bool at_rest = settle_.settledAt(exposure - timing_uncertainty) && !readback_.confirming();
+  ExposurePose pose;
+  if (!at_rest) {
+    pose = poseAt(frame);
+    // The model may call a frame still whose earliest exposure it does not (the stereo pair's
+    // skew): it is still not at rest.
+    pose.moving = true;
+    // The second half of a decisive move goes as soon as the horns stand at its via for
+    // certain (even a horn slower than configured would be there), not a settle margin later;
+    // the frame, exposed at the via, is then measured like any other taken while moving.
+    if (pending_return_ && poseCertain(frame, pose, true) && atTargets(exposure)) sendReturn();
+    if (!poseCertain(frame, pose)) {
+      ++skipped_;
+      publish(frame, exposure, false, true);
+      return;
+    }
   }
-  if (pending_return_) {
-    const rig::JointPositions back = *pending_return_;
-    pending_return_.reset();
-    // The return completes the same move: the faces still go where apply() said.
-    const auto expected = still_expected_;
-    send(back);
-    still_expected_ = expected;
-    publish(frame, exposure, false);
+  if (at_rest && pending_return_) {
+    sendReturn();
+    publish(frame, exposure, false, true);
     return;
   }
   const vision::StereoFaces faces = finder_.find(frame);
-  if (still_check_ && !stillConfirmed(frame, exposure, faces)) {
+  if (at_rest && still_check_ && !stillConfirmed(frame, exposure, faces)) {
     ++skipped_;
     ++still_checks_;
-    publish(frame, exposure, false);
+    publish(frame, exposure, false, true);
     return;
   }
   ++processed_;
   ++frame_;  // the contract's `frame`: stereo frames measured, so "three new frames" are three
+  if (!at_rest) ++moving_;
   detect_ms_ = faces.detect_ms;
   for (int eye = 0; eye < 2; ++eye) faces_[eye] = toFaceBox(faces.eyes[eye]);
   updateTarget(faces);
-  measureDepth(faces, exposure);
-  converged_ = control::facesOnTarget(faces, context_.cameras, config_.control.converge_tolerance_px);
   control::HeadState head{angles(), rig_.clock().now(), depth_mean_mm_};
-  head.exposure_s = exposure;  // only frames taken at rest reach the controllers yet
+  head.exposure_s = exposure;
+  if (!at_rest) {
+    head.exposure_angles = pose.angles;
+    head.exposure_sigma_deg = pose.sigma_deg;
+    head.moving = true;
+  }
+  measureDepth(faces, head, exposure);
+  head.depth_mm = depth_mean_mm_;
+  // The contract's convergence: both eyes within tolerance with the servos no longer moving.
+  converged_ = at_rest &&
+               control::facesOnTarget(faces, context_.cameras, config_.control.converge_tolerance_px);
   // Only a controller that reads the images gets them (the search's grey images, not a copy).
   const auto command = controller_->wantsImages()
                            ? controller_->updateWithImages(faces, head,
                                                            {{finder_.gray(0), finder_.gray(1)}})
                            : controller_->update(faces, head);
-  if (command) apply(*command, faces);
+  if (command) apply(*command, faces, head.exposure_angles);
   latency_ms_ = 1000.0 * std::max(0.0, rig_.clock().now() - frame.left.timestamp_s);
   {
     std::lock_guard lock(status_mutex_);
     status_.match_score = faces.match_score;
   }
-  publish(frame, exposure, true);
+  publish(frame, exposure, true, !at_rest);
 }
 
 bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
@@ -407,7 +509,6 @@ bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
   // and the settle model alone decides. Without that, a frame the model calls at rest may
   // have been exposed while the horns still moved, a latency later than its stamp says: the
   // image decides then, the faces standing still from one frame to the next.
-  constexpr double kUncertainTimingS = 0.010;
   constexpr double kStillPx = 1.0;  // the refined face centre's jitter is a few tenths
   // A face that keeps moving by itself (a person, a video) is acted on anyway after this long,
   // which covers the longest latency a camera is likely to hide (a 250 ms one was tested).
@@ -451,7 +552,10 @@ void LoopCycle::noFrame() {
   status_.servo_controller = rig_.servos().status();
 }
 
-void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool processed) {
+// `processed`: measured and controlled from; `settling`: exposed before the horns settled
+// (skipped, or measured while moving).
+void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool processed,
+                        bool settling) {
   Annotations annotations;
   annotations.frame = frame_;
   annotations.faces = faces_;
@@ -487,12 +591,13 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   }
   s.faces = faces_;
   s.target = target_;
-  s.settling = !processed;
+  s.settling = settling;
   s.latency_ms = latency_ms_;
   s.detect_ms = detect_ms_;
   s.frames_skipped_settling = skipped_;
   s.frames_still_check = still_checks_;
   s.frames_processed = processed_;
+  s.frames_moving = moving_;
   s.frames_received = received_;
   s.fixations = fixations_;
   s.last_command = last_command_;

@@ -111,6 +111,7 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"frames_skipped_settling", s.frames_skipped_settling},
       {"frames_still_check", s.frames_still_check},
       {"frames_processed", s.frames_processed},
+      {"frames_moving", s.frames_moving},
       {"frames_received", s.frames_received},
       {"frames_dropped", s.frames_dropped},
       {"fixations", s.fixations},

@@ -18,6 +18,7 @@
 #include "vergence/control/settle_model.hpp"
 #include "vergence/geometry/head_calibration.hpp"
 #include "vergence/loop/frame_sink.hpp"
+#include "vergence/loop/frame_timing.hpp"
 #include "vergence/loop/latency_learner.hpp"
 #include "vergence/loop/loop_status.hpp"
 #include "vergence/loop/pulse_readback.hpp"
@@ -30,6 +31,14 @@ class LoopCycle {
  public:
   // Readings averaged for depth_mm while a fixation holds (cleared by every move).
   static constexpr std::size_t kDepthAverage = 5;
+  // Cameras whose frames' timing is more uncertain than this (arrival stamps, a latency learnt
+  // or unknown) are not told still by the settle model alone, nor measured while moving.
+  static constexpr double kUncertainTimingS = 0.010;
+  // A frame taken while moving is used when every joint's predicted angle is known to within
+  // this share of the convergence tolerance (in pixels of image motion).
+  static constexpr double kMovingSigmaShareOfTolerance = 0.5;
+  // Its depth is left out when the angles' uncertainty alone makes it this uncertain.
+  static constexpr double kMostMovingDepthShare = 0.05;
 
   LoopCycle(const Config& config, rig::Rig& rig, FrameSink* sink);
 
@@ -63,13 +72,26 @@ class LoopCycle {
   void send(const rig::JointPositions& targets);
   void adopt(const PulseReadback::Adoption& actual);
   void commandAngles(const geometry::HeadAngles& angles);
-  void apply(const control::ControlCommand& command, const vision::StereoFaces& faces);
+  void apply(const control::ControlCommand& command, const vision::StereoFaces& faces,
+             const geometry::HeadAngles& seen_from);
   void keepPendingReturn(const control::MovePlan& plan);
   void shiftTracks(const vision::StereoFaces& faces, const geometry::HeadAngles& from,
                    const geometry::HeadAngles& to);
-  void measureDepth(const vision::StereoFaces& faces, double time_s);
+  struct DepthReadingSample {
+    double depth_mm = 0, sigma_mm = 0;
+    bool moving = false;  // from a frame taken while the horns moved
+  };
+  void measureDepth(const vision::StereoFaces& faces, const control::HeadState& head,
+                    double time_s);
+  static double meanDepth(const std::vector<DepthReadingSample>& readings);
+  ExposurePose poseAt(const rig::StereoFrame& frame) const;
+  // `return_pending_allowed`: certain enough to send a pending return from (not to measure).
+  bool poseCertain(const rig::StereoFrame& frame, const ExposurePose& pose,
+                   bool return_pending_allowed = false) const;
+  bool atTargets(double exposure_s) const;
+  void sendReturn();
   void updateTarget(const vision::StereoFaces& faces);
-  void publish(const rig::StereoFrame& frame, double time_s, bool processed);
+  void publish(const rig::StereoFrame& frame, double time_s, bool processed, bool settling);
   bool stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
                       const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
@@ -102,7 +124,7 @@ class LoopCycle {
   std::array<double, 2> still_shift_px_{};
   std::uint64_t still_checks_ = 0;  // frames held back by it
   std::array<std::optional<FaceBox>, 2> faces_;
-  std::vector<double> readings_;          // depth readings since the last move
+  std::vector<DepthReadingSample> readings_;  // depth readings since the last move
   std::optional<control::DepthReading> depth_;
   std::optional<double> depth_mean_mm_;
   bool converged_ = false;
@@ -117,6 +139,7 @@ class LoopCycle {
   std::uint64_t received_ = 0;
   std::uint64_t skipped_ = 0;
   std::uint64_t processed_ = 0;
+  std::uint64_t moving_ = 0;    // of those, taken while the horns moved
   std::uint64_t fixations_ = 0;
   std::array<JointStatus, 4> joints_{};
   // Each camera's latency, learnt from the moves while the loop works (latency_learner.hpp),

@@ -67,14 +67,18 @@ struct LoopStatus {
   std::array<JointStatus, 4> servos{};
   std::array<std::optional<FaceBox>, 2> faces;
   std::string target = "searching";  // searching | tracking | lost
-  bool settling = false;             // frames are being skipped until the servos arrive
+  // The last frame was exposed before the servos settled: skipped, or measured while moving.
+  bool settling = false;
   double latency_ms = 0;             // capture to command, last cycle
   double detect_ms = 0;              // both eyes, last cycle
-  std::uint64_t frames_skipped_settling = 0;
+  std::uint64_t frames_skipped_settling = 0;  // exposed while moving and not used
   // Of those, the frames held back after a move until the faces stood still (cameras whose
   // timing is uncertain: the image, not the settle model, says the head is at rest).
   std::uint64_t frames_still_check = 0;
   std::uint64_t frames_processed = 0;  // searched and controlled (what `frame` counts)
+  // Of those, the frames exposed while the horns moved, measured against the settle model's
+  // predicted angles (frame_timing.hpp); the rest were taken at rest.
+  std::uint64_t frames_moving = 0;
   std::uint64_t frames_received = 0;   // every stereo frame, skipped ones included
   std::uint64_t frames_dropped = 0;
   std::uint64_t fixations = 0;       // geometric commands issued
