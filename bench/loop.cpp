@@ -49,10 +49,12 @@ void stepped(int cycles) {
   const auto status = loop.status();
   std::printf("stepped: %d cycles in %.2f s = %.1f cycles/s (render + detect + control), "
               "per cycle median %.1f ms, p99 %.1f ms; detection last cycle %.1f ms; "
-              "settling frames %llu of %llu; target %s\n",
+              "frames used %llu of %llu (%llu while moving, %llu skipped settling); target %s\n",
               cycles, s, cycles / s, percentile(ms, 0.5), percentile(ms, 0.99), status.detect_ms,
-              static_cast<unsigned long long>(status.frames_skipped_settling),
-              static_cast<unsigned long long>(status.frame), status.target.c_str());
+              static_cast<unsigned long long>(status.frames_processed),
+              static_cast<unsigned long long>(status.frames_received),
+              static_cast<unsigned long long>(status.frames_moving),
+              static_cast<unsigned long long>(status.frames_skipped_settling), status.target.c_str());
 }
 
 void realtime(double seconds) {
@@ -74,16 +76,20 @@ void realtime(double seconds) {
   }
   const auto last = loop.status();
   loop.stop();
-  const double frames = static_cast<double>(last.frame - first.frame);
+  const double frames = static_cast<double>(last.frames_received - first.frames_received);
+  const double moving = static_cast<double>(last.frames_moving - first.frames_moving);
   const double processed = static_cast<double>(last.frames_processed - first.frames_processed);
   const double delivered = static_cast<double>(last.cameras.left.frames - first.cameras.left.frames);
   const double dropped = static_cast<double>(last.cameras.left.dropped - first.cameras.left.dropped +
                                              last.cameras.right.dropped - first.cameras.right.dropped);
-  std::printf("real time (30 fps): %.1f cycles/s (%.1f searched and controlled) over %.0f s, "
+  std::printf("real time (30 fps): %.1f cycles/s (%.1f searched and controlled, %.0f %% of the "
+              "frames, %.0f %% while moving) over %.0f s, "
               "loop_hz %.1f; capture-to-command "
               "latency median %.1f ms, p99 %.1f ms (%zu samples); frames dropped %.1f %% "
               "(%.0f of %.0f per eye); target %s\n",
-              frames / seconds, processed / seconds, seconds, last.loop_hz, percentile(latency, 0.5),
+              frames / seconds, processed / seconds, frames > 0 ? 100 * processed / frames : 0.0,
+              frames > 0 ? 100 * moving / frames : 0.0, seconds, last.loop_hz,
+              percentile(latency, 0.5),
               percentile(latency, 0.99), latency.size(),
               delivered > 0 ? 100.0 * dropped / (2 * delivered) : 0.0, dropped / 2, delivered,
               last.target.c_str());

@@ -146,9 +146,13 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
     out.commands_per_s =
         static_cast<double>(totalMoves(last) - totalMoves(before)) / out.duration_s;
   }
-  const double frames = static_cast<double>(last.frame - before.frame);
-  if (frames > 0)
+  // Of the frames the cameras delivered (`frame` counts only the measured ones).
+  const double frames = static_cast<double>(last.frames_received - before.frames_received);
+  if (frames > 0) {
     out.frames_used = static_cast<double>(last.frames_processed - before.frames_processed) / frames;
+    out.frames_moving =
+        static_cast<double>(last.frames_moving - before.frames_moving) / frames;
+  }
   return out;
 }
 
@@ -156,7 +160,7 @@ std::string movingTable(const std::vector<MovingResult>& results) {
   std::ostringstream out;
   out << "| mode | target | RMS px left / right | worst px | depth error RMS (mm) | time lost (s) "
          "| "
-         "commands/s | frames used |\n|---|---|---|---|---|---|---|---|\n";
+         "commands/s | frames used (while moving) |\n|---|---|---|---|---|---|---|---|\n";
   for (const MovingResult& r : results) {
     out << "| " << r.mode << " | " << r.scenario << " | ";
     if (!r.error.empty() && r.frames == 0) {
@@ -167,7 +171,8 @@ std::string movingTable(const std::vector<MovingResult>& results) {
         << format("%.1f", std::max(r.worst_px[0], r.worst_px[1])) << " | "
         << format("%.1f", r.depth_rms_mm) << " | " << format("%.2f", r.time_lost_s) << " of "
         << format("%.0f", r.duration_s) << " | " << format("%.1f", r.commands_per_s) << " | "
-        << format("%.0f %%", 100 * r.frames_used) << " |" << (r.error.empty() ? "" : " " + r.error)
+        << format("%.0f %%", 100 * r.frames_used) << " ("
+        << format("%.0f %%", 100 * r.frames_moving) << ") |" << (r.error.empty() ? "" : " " + r.error)
         << "\n";
   }
   return out.str();
@@ -178,7 +183,7 @@ std::string movingCsv(const std::vector<MovingResult>& results) {
   out << "mode,scenario,acquired,frames,duration_s,rms_px_left,rms_px_right,worst_px_left,worst_px_"
          "right,"
          "frames_out_of_view,depth_rms_mm,depth_mean_abs_mm,time_lost_s,commands_per_s,frames_used,"
-         "error\n";
+         "frames_moving,error\n";
   for (const MovingResult& r : results) {
     out << r.mode << "," << r.scenario << "," << (r.acquired ? 1 : 0) << "," << r.frames << ","
         << format("%.3f", r.duration_s) << "," << format("%.3f", r.rms_px[0]) << ","
@@ -186,7 +191,8 @@ std::string movingCsv(const std::vector<MovingResult>& results) {
         << format("%.3f", r.worst_px[1]) << "," << r.frames_out_of_view << ","
         << format("%.3f", r.depth_rms_mm) << "," << format("%.3f", r.depth_mean_abs_mm) << ","
         << format("%.3f", r.time_lost_s) << "," << format("%.3f", r.commands_per_s) << ","
-        << format("%.4f", r.frames_used) << "," << r.error << "\n";
+        << format("%.4f", r.frames_used) << "," << format("%.4f", r.frames_moving) << ","
+        << r.error << "\n";
   }
   return out.str();
 }
@@ -209,7 +215,8 @@ nlohmann::json movingJson(const std::vector<MovingResult>& results) {
                     {"time_lost_s", r.time_lost_s},
                     {"off_target_px", kOffTargetPx},
                     {"commands_per_s", r.commands_per_s},
-                    {"frames_used", r.frames_used}});
+                    {"frames_used", r.frames_used},
+                    {"frames_moving", r.frames_moving}});
   }
   return {{"protocol", "moving"}, {"runs", runs}};
 }

@@ -48,7 +48,8 @@ struct MovingResult {
   int depth_frames = 0;
   double time_lost_s = 0;     // either eye off the target (kOffTargetPx) or out of view
   double commands_per_s = 0;  // servo commands, all joints
-  double frames_used = 0;     // share of frames measured (not skipped while settling)
+  double frames_used = 0;     // share of the frames received that were measured
+  double frames_moving = 0;   // of the frames received, the share measured while moving
 };
 
 // The simulated rig's camera size gives the image centre the error is measured from.
