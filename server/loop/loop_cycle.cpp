@@ -379,7 +379,10 @@ ExposurePose LoopCycle::poseAt(const rig::StereoFrame& frame) const {
 }
 
 // A frame taken while the horns moved is measured and controlled from only when its pose is
-// certain: its camera says when it was exposed (a learnt or unknown latency does not), the
+// certain: its camera stamps the exposure itself (arrival stamps do not, even with a latency
+// told: such a head at 150 ms failed to converge) and its latency is not in doubt (a learnt
+// 194 ms against a true 150 ms placed frames from after a move before it, and the head failed
+// to converge in 30 s), the
 // pulses are the loop's own (no read-back under way, no second half of a decisive move to
 // send first), and every joint is placed to within a fraction of the convergence tolerance,
 // so that the pose's error cannot turn into a move of its own. Everything else waits for rest.
@@ -387,7 +390,12 @@ bool LoopCycle::poseCertain(const rig::StereoFrame& frame, const ExposurePose& p
                             bool return_pending_allowed) const {
   const double timing_uncertainty =
       std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
-  if (timing_uncertainty >= kUncertainTimingS || readback_.confirming() ||
+  const auto stampsExposure = [](const rig::Frame& f) {
+    return f.timestamp_source == rig::TimestampSource::Simulated ||
+           f.timestamp_source == rig::TimestampSource::Driver;
+  };
+  if (timing_uncertainty >= kUncertainTimingS || latency_ours_[0] || latency_ours_[1] ||
+      !stampsExposure(frame.left) || !stampsExposure(frame.right) || readback_.confirming() ||
       (pending_return_ && !return_pending_allowed)) {
     return false;
   }
