@@ -31,7 +31,7 @@ const std::vector<std::string> kMotions{"fixed", "line", "circle", "figure_eight
 const std::vector<std::string> kTargetShows{"face", "chessboard"};
 const std::vector<std::string> kProfiles{"ideal", "seed-like"};
 const std::vector<std::string> kSimTimestamps{"exposure", "arrival"};
-const std::vector<std::string> kModes{"gradual", "geometric", "fuzzy", "manual"};
+const std::vector<std::string> kModes{"gradual", "geometric", "fuzzy", "pursuit", "manual"};
 
 // scheme://host[:port], nothing after: how a browser writes an Origin header. The scheme may be
 // left out (host[:port]: either of http and https).

@@ -47,7 +47,7 @@ TEST_F(ControlApi, FrameCounterGrows) {
 }
 
 TEST_F(ControlApi, ModeSwitchesAndReportsIt) {
-  for (const std::string mode : {"manual", "gradual", "geometric", "fuzzy"}) {
+  for (const std::string mode : {"manual", "gradual", "geometric", "fuzzy", "pursuit"}) {
     const JsonReply reply = request(port(), "PUT", "/api/mode", json{{"mode", mode}});
     ASSERT_EQ(reply.status, 200) << reply.raw;
     EXPECT_EQ(reply.body["mode"], mode);
@@ -60,7 +60,7 @@ TEST_F(ControlApi, BadModeIsRefusedNamingTheValidOnes) {
   EXPECT_EQ(reply.status, 400);
   EXPECT_EQ(reply.body["error"], "bad value");
   const std::string detail = reply.body["detail"];
-  for (const char* mode : {"gradual", "geometric", "fuzzy", "manual"}) EXPECT_NE(detail.find(mode), std::string::npos) << detail;
+  for (const char* mode : {"gradual", "geometric", "fuzzy", "pursuit", "manual"}) EXPECT_NE(detail.find(mode), std::string::npos) << detail;
   EXPECT_EQ(request(port(), "PUT", "/api/mode", json{{"mode", 3}}).status, 400);
   EXPECT_EQ(request(port(), "PUT", "/api/mode", json::object()).status, 400);
 }
@@ -84,7 +84,7 @@ TEST_F(ControlApi, JogMovesTheJointInManualMode) {
 }
 
 TEST_F(ControlApi, JogIsAConflictInAnAutomaticMode) {
-  for (const char* mode : {"geometric", "fuzzy"}) {
+  for (const char* mode : {"geometric", "fuzzy", "pursuit"}) {
     setMode(mode);
     const JsonReply reply = request(port(), "POST", "/api/jog", json{{"joint", "tilt"}, {"delta_deg", 1.0}});
     EXPECT_EQ(reply.status, 409) << mode;

@@ -59,8 +59,9 @@ TEST(Config, RefusalsNameTheKey) {
   EXPECT_EQ(refusal(json::parse(R"({"cameras":{"fov":70}})")), "cameras.fov: unknown key");
   EXPECT_EQ(refusal(json::parse(R"({"colour":1})")), "colour: unknown key");
   EXPECT_EQ(refusal(json::parse(R"({"control":{"mode":"fast"}})")),
-            "control.mode: \"fast\" is not one of gradual, geometric, fuzzy, manual");
+            "control.mode: \"fast\" is not one of gradual, geometric, fuzzy, pursuit, manual");
   EXPECT_EQ(configFromJson(json::parse(R"({"control":{"mode":"fuzzy"}})")).control.mode, "fuzzy");
+  EXPECT_EQ(configFromJson(json::parse(R"({"control":{"mode":"pursuit"}})")).control.mode, "pursuit");
   EXPECT_EQ(refusal(json::parse(R"({"http":{"port":70000}})")), "http.port: 70000 is outside 0..65535");
   EXPECT_EQ(refusal(json::parse(R"({"rig":{"baseline_mm":"wide"}})")), "rig.baseline_mm: \"wide\" is not a number");
   EXPECT_EQ(refusal(json::parse(R"({"servos":{"joints":{"pan":{"direction":0}}}})")),

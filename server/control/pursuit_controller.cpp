@@ -1,0 +1,195 @@
+// Pursuit: a filtered 3D track of the face, commands aimed ahead, Hering's split.
+#include "vergence/control/pursuit_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "vergence/control/aim.hpp"
+#include "vergence/control/settle_model.hpp"
+#include "vergence/geometry/triangulation.hpp"
+
+namespace vergence::control {
+
+namespace {
+
+constexpr double kRadPerDeg = M_PI / 180.0;
+
+double angleOf(const geometry::HeadAngles& a, Joint joint) {
+  switch (joint) {
+    case Joint::Pan: return a.pan_deg;
+    case Joint::Tilt: return a.tilt_deg;
+    case Joint::Left: return a.left_deg;
+    case Joint::Right: return a.right_deg;
+  }
+  return 0;
+}
+
+void setAngle(geometry::HeadAngles& a, Joint joint, double angle_deg) {
+  switch (joint) {
+    case Joint::Pan: a.pan_deg = angle_deg; break;
+    case Joint::Tilt: a.tilt_deg = angle_deg; break;
+    case Joint::Left: a.left_deg = angle_deg; break;
+    case Joint::Right: a.right_deg = angle_deg; break;
+  }
+}
+
+}  // namespace
+
+PursuitController::PursuitController(const ControlContext& context)
+    : context_(context), acquisition_(context), fixer_(context) {}
+
+void PursuitController::setContext(const ControlContext& context) {
+  context_ = context;
+  acquisition_.setContext(context);
+  fixer_.setContext(context);
+}
+
+void PursuitController::reset() {
+  acquisition_.reset();
+  fixer_.reset();
+  filter_.reset();
+  recent_.clear();
+  rhythm_.reset();
+  pursuing_ = false;
+}
+
+std::optional<PursuitController::Measurement> PursuitController::measure(
+    const vision::StereoFaces& faces, const HeadState& head) const {
+  if (!faces.both()) return std::nullopt;
+  const geometry::CameraModel& left = context_.camera(geometry::Eye::Left);
+  const geometry::CameraModel& right = context_.camera(geometry::Eye::Right);
+  // Seen from where the joints were when the frame was exposed, not where they are sent now.
+  const auto hit = geometry::triangulateRays(context_.head, head.exposure_angles,
+                                             left.pixelToRay(faces.eyes[0]->centre),
+                                             right.pixelToRay(faces.eyes[1]->centre));
+  if (!hit) return std::nullopt;
+  const double range = cv::norm(hit->point_mm);
+  if (!std::isfinite(range)) return std::nullopt;  // a wild centre must not poison the track
+  const double pixel = kFaceCentreSigmaPx / std::min(left.fx(), right.fx());
+  const auto& sigma = head.exposure_sigma_deg;
+  const double pan = sigma[0] * kRadPerDeg, tilt = sigma[1] * kRadPerDeg;
+  const double l = sigma[2] * kRadPerDeg, r = sigma[3] * kRadPerDeg;
+  // Across the line of sight the point follows the mean of the eyes' rays and the whole neck;
+  // along it, the difference of the rays, by range^2 / baseline per radian of vergence.
+  const double lateral = std::sqrt(pixel * pixel / 2 + pan * pan + tilt * tilt + (l * l + r * r) / 4);
+  const double vergence = std::sqrt(2 * pixel * pixel + l * l + r * r);
+  const double baseline = std::max(1.0, context_.head.baselineMm());
+  return Measurement{hit->point_mm,
+                     TargetFilter::pointCovariance(hit->point_mm, range * lateral,
+                                                   range * range / baseline * vergence)};
+}
+
+void PursuitController::updatePursuing(double time_s) {
+  if (!filter_.initialised()) {
+    recent_.clear();
+    pursuing_ = false;
+    return;
+  }
+  recent_.push_back({time_s, filter_.position(), filter_.positionCovarianceAt(time_s)});
+  // Keep the newest point at least a window old, and what came after it.
+  while (recent_.size() > 2 && time_s - recent_[1].time_s >= kMotionWindowS) recent_.pop_front();
+  const TrackPoint& then = recent_.front();
+  const double elapsed = time_s - then.time_s;
+  if (elapsed < kMotionWindowS) return;  // too short a track to tell: as it was
+  const cv::Vec3d moved = filter_.position() - then.position_mm;
+  const double speed = cv::norm(moved) / elapsed;
+  // The two ends' covariances summed: they are correlated, so this errs towards "still".
+  const cv::Matx33d covariance = then.covariance + recent_.back().covariance;
+  const double distance2 = (moved.t() * covariance.inv(cv::DECOMP_SVD) * moved)(0);
+  const double significance = std::isfinite(distance2) ? std::sqrt(std::max(0.0, distance2)) : 0;
+  pursuing_ = pursuing_ ? speed >= kStopSpeedMmS && significance >= kStopSignificance
+                        : speed >= kStartSpeedMmS && significance >= kStartSignificance;
+}
+
+double PursuitController::travelS(const geometry::HeadAngles& from,
+                                  const geometry::HeadAngles& to) const {
+  double slowest = 0;
+  for (Joint joint : kAllJoints) {
+    const double qus = std::abs(angleOf(to, joint) - angleOf(from, joint)) * context_.qusPerDegree(joint);
+    if (!std::isfinite(qus)) continue;
+    slowest = std::max(slowest, SettleModel::travelTimeS(context_.servos.joint(joint), qus));
+  }
+  return slowest;
+}
+
+geometry::HeadAngles PursuitController::worthMoving(const geometry::HeadAngles& wanted,
+                                                    const geometry::HeadAngles& current) const {
+  const double fx = std::max(context_.camera(geometry::Eye::Left).fx(),
+                             context_.camera(geometry::Eye::Right).fx());
+  geometry::HeadAngles out = wanted;
+  for (Joint joint : kAllJoints) {
+    const double shift_px = std::abs(angleOf(wanted, joint) - angleOf(current, joint)) * kRadPerDeg * fx;
+    if (shift_px < kWorthMovingPx) setAngle(out, joint, angleOf(current, joint));
+  }
+  return out;
+}
+
+std::optional<ControlCommand> PursuitController::pursue(const HeadState& head) {
+  // The frame reached us this long after its exposure: the camera's latency (what the loop
+  // knows of it: an unknown one, stamped on arrival, reads as none) and the search's time.
+  const double latency = std::max(0.0, head.time_s - head.exposure_s);
+  const auto aimAfter = [&](double delay_s) {
+    return aimAt(context_, filter_.positionAt(head.exposure_s + delay_s), head.angles);
+  };
+  // How far the joints go decides when they get there; the face's motion over that travel
+  // is small against the move, so one guess (aimed at the face now) is enough.
+  const auto now = aimAfter(latency);
+  if (!now) return std::nullopt;
+  const double effect = latency + travelS(head.angles, *now);
+  // Until a cycle was seen, the loop waits for the horns to settle before the next frame.
+  const double delay = rhythm_.aimDelayS(effect, effect + context_.control.settle_margin_s);
+  const auto wanted = aimAfter(delay);
+  if (!wanted) return std::nullopt;
+  ControlCommand command;
+  command.angles = worthMoving(*wanted, head.angles);
+  command.reason = "pursue";
+  // Every joint moves in steps of any size worth making: the neck's horn lags its pulse by
+  // the same on the way, and an eye's small vergence change is made to arrive from below by
+  // the planner (a change held below the deadband, 2.6 px, would leave the eyes converged on
+  // the figure-eight's centre all the way round).
+  command.policy.fill(MovePolicy::SendAsIs);
+  const geometry::HeadAngles& a = command.angles;
+  if (a.pan_deg == head.angles.pan_deg && a.tilt_deg == head.angles.tilt_deg &&
+      a.left_deg == head.angles.left_deg && a.right_deg == head.angles.right_deg) {
+    return std::nullopt;
+  }
+  return command;
+}
+
+std::optional<ControlCommand> PursuitController::fixate(const vision::StereoFaces& faces,
+                                                        const HeadState& head) {
+  if (facesOnTarget(faces, context_.cameras, context_.control.converge_tolerance_px)) {
+    return std::nullopt;
+  }
+  // Geometric's fixation, from where the joints were when the face was seen.
+  HeadState seen = head;
+  seen.angles = head.exposure_angles;
+  return fixer_.fixation(faces, seen);
+}
+
+std::optional<ControlCommand> PursuitController::update(const vision::StereoFaces& faces,
+                                                        const HeadState& head) {
+  rhythm_.observe(head.exposure_s);
+  if (filter_.initialised() && head.exposure_s - last_seen_s_ > kForgetAfterS) {
+    filter_.reset();
+    recent_.clear();
+    pursuing_ = false;
+  }
+  std::optional<ControlCommand> command;
+  if (!faces.both()) {
+    command = acquisition_.update(faces, head);
+  } else {
+    acquisition_.found();
+    if (const auto seen = measure(faces, head)) {
+      if (filter_.update(head.exposure_s, seen->point_mm, seen->covariance)) {
+        last_seen_s_ = head.exposure_s;
+      }
+    }
+    updatePursuing(head.exposure_s);
+    command = pursuing_ ? pursue(head) : fixate(faces, head);
+  }
+  if (command) rhythm_.commanded();
+  return command;
+}
+
+}  // namespace vergence::control
