@@ -119,7 +119,10 @@ geometry::HeadAngles PursuitController::worthMoving(const geometry::HeadAngles& 
   geometry::HeadAngles out = wanted;
   for (Joint joint : kAllJoints) {
     const double shift_px = std::abs(angleOf(wanted, joint) - angleOf(current, joint)) * kRadPerDeg * fx;
-    if (shift_px < kWorthMovingPx) setAngle(out, joint, angleOf(current, joint));
+    const bool eye = joint == Joint::Left || joint == Joint::Right;
+    if (shift_px < (eye ? kWorthMovingEyePx : kWorthMovingNeckPx)) {
+      setAngle(out, joint, angleOf(current, joint));
+    }
   }
   return out;
 }
@@ -143,10 +146,9 @@ std::optional<ControlCommand> PursuitController::pursue(const HeadState& head) {
   ControlCommand command;
   command.angles = worthMoving(*wanted, head.angles);
   command.reason = "pursue";
-  // Every joint moves in steps of any size worth making: the neck's horn lags its pulse by
-  // the same on the way, and an eye's small vergence change is made to arrive from below by
-  // the planner (a change held below the deadband, 2.6 px, would leave the eyes converged on
-  // the figure-eight's centre all the way round).
+  // Every joint moves in steps of any size worth making (worthMoving): the neck's horn lags
+  // its pulse by the same on the way, and the planner brings an eye's small change in from
+  // below.
   command.policy.fill(MovePolicy::SendAsIs);
   const geometry::HeadAngles& a = command.angles;
   if (a.pan_deg == head.angles.pan_deg && a.tilt_deg == head.angles.tilt_deg &&

@@ -10,7 +10,6 @@
 #include "vergence/control/controller_factory.hpp"
 #include "vergence/control/geometric_controller.hpp"
 #include "vergence/control/pursuit_controller.hpp"
-#include "vergence/geometry/triangulation.hpp"
 
 namespace vergence::control {
 namespace {
@@ -19,13 +18,6 @@ using testing::defaultContext;
 using testing::observe;
 
 constexpr double kPeriod = 1.0 / 30;
-
-// Where a command's eyes meet (the fixation point of its angles).
-cv::Vec3d fixated(const ControlContext& c, const geometry::HeadAngles& a) {
-  const auto f = geometry::fixationPoint(c.head, a);
-  EXPECT_TRUE(f);
-  return f ? f->point_mm : cv::Vec3d();
-}
 
 // A face moving at constant velocity, a frame every period; the head goes where it is sent
 // and, as the loop does, skips the frame after each command while the horns settle.
@@ -100,11 +92,11 @@ TEST(PursuitController, AMovingFaceIsTrackedAndTheCommandsAimAheadOfIt) {
   EXPECT_NEAR(pursuit.filter().velocity()[0], 100, 5);
   EXPECT_NEAR(pursuit.filter().velocity()[2], 0, 5);
   // The command sent on a frame is seen by the next two (one skipped, then the next
-  // command's): it aims at the face 1.5 periods on, not where the frame saw it.
-  const cv::Vec3d aimed = fixated(c, run.last->angles);
-  const cv::Vec3d ahead = face.at(run.last_exposure_s + 1.5 * kPeriod);
-  EXPECT_NEAR(aimed[0], ahead[0], 1.0);
-  EXPECT_GT(aimed[0] - face.at(run.last_exposure_s)[0], 4.0);
+  // command's): the head turns to the face 1.5 periods on, not to where the frame saw it.
+  const double ahead = c.head.lookAt(face.at(run.last_exposure_s + 1.5 * kPeriod))->pan_deg;
+  const double seen = c.head.lookAt(face.at(run.last_exposure_s))->pan_deg;
+  EXPECT_NEAR(run.last->angles.pan_deg, ahead, 0.05);
+  EXPECT_GT(run.last->angles.pan_deg - seen, 0.3);  // 5 mm at 600 mm
   // A command every other frame: the loop's cycle, no more.
   EXPECT_LE(run.commands, static_cast<int>(2.0 / kPeriod / 2) + 1);
 }
@@ -119,8 +111,8 @@ TEST(PursuitController, PanCarriesTheConjugatePartAndTheEyesTheVergence) {
   const PursuitRun run = follow(pursuit, c, face, 2.0);
   ASSERT_TRUE(run.last);
   EXPECT_GT(run.angles.pan_deg, 10);  // the face is 150 mm right of centre by now
-  // Symmetric within what is not worth a move (half a pixel, 0.07 degrees here).
-  EXPECT_NEAR(run.angles.left_deg, run.angles.right_deg, 0.1);
+  // Symmetric within what is not worth an eye's move (a pixel, 0.14 degrees here).
+  EXPECT_NEAR(run.angles.left_deg, run.angles.right_deg, 0.3);
 }
 
 TEST(PursuitController, TheFaceIsSeenFromWhereTheJointsWereAtTheExposure) {

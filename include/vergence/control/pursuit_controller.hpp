@@ -33,8 +33,13 @@ class PursuitController final : public Controller {
   static constexpr double kStopSignificance = 2;
   // The detector's refined face centre jitters by a few tenths of a pixel.
   static constexpr double kFaceCentreSigmaPx = 0.5;
-  // A joint whose change would shift the image by less than this is left where it is.
-  static constexpr double kWorthMovingPx = 0.5;
+  // A joint whose change would shift the image by less than this is left where it is: half a
+  // pixel for the neck, whose moves are one command each; a pixel for an eye, whose move may
+  // be two (the planner's approach from below) and cost the loop a cycle in which the neck
+  // waits (at 0.5 px the 300 mm/s figure-eight lost 2 px RMS to them; held below the
+  // deadband, 2.6 px, the eyes stayed converged as they were when the pursuit began).
+  static constexpr double kWorthMovingNeckPx = 0.5;
+  static constexpr double kWorthMovingEyePx = 1.0;
   // Without a face for this long the track is forgotten (the next face starts a new one).
   static constexpr double kForgetAfterS = 0.5;
 
