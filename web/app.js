@@ -196,6 +196,8 @@ const MODE_HINTS = {
   gradual: 'small steps from the face\'s pixel offset in each eye (the seed\'s equation 3.2)',
   fuzzy: 'vergence from the ZNCC of the eyes\' central windows (Kyriakoulis and Gasteratos); ' +
     'pan and tilt follow a face when one is seen',
+  pursuit: 'follow a moving face: a filtered 3D track, commands aimed where it will be, the neck ' +
+    'carrying the conjugate part and the eyes the vergence (a still face is fixated as geometric)',
   manual: 'the head moves only when told: jog keys, a click on a view',
 };
 
