@@ -66,13 +66,14 @@ soak: ## the server soaked with clients coming and going for SOAK_SECONDS (600):
 	cmake --build $(BUILD) -j $(JOBS) --target vergence-server
 	python3 scripts/soak.py --server $(BUILD)/vergence-server --seconds $(SOAK_SECONDS) --csv $(BUILD)/soak/soak.csv
 
-# The seed's depth protocol in full (18 distances x 5 samples; geometric and gradual; 100 and
-# 250 mm; the ideal and the seed-like simulated head) and issue 11's moving targets for every
-# automatic mode, then both again on cameras 0, 50 and 150 ms late that stamp only arrivals (the
-# loop learns the latency); tables on stdout, CSV, JSON and SVG under $(BUILD)/experiments/.
+# The seed's depth protocol in full (18 distances x 5 samples; geometric, gradual and pursuit;
+# 100 and 250 mm; the ideal and the seed-like simulated head) and issue 11's moving targets for
+# every automatic mode (the controller factory's, pursuit among them), then both again on
+# cameras 0, 50 and 150 ms late that stamp only arrivals (the loop learns the latency); tables
+# on stdout, CSV, JSON and SVG under $(BUILD)/experiments/.
 EXPERIMENT_CONFIG ?= config/seed-100mm.json
 experiment: build ## the depth experiment and the moving targets in full, in BUILD/experiments/
-	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --mode geometric,gradual \
+	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --mode geometric,gradual,pursuit \
 	  --baseline 100,250 --profile ideal,seed-like --samples 5 --out $(BUILD)/experiments/depth
 	$(BUILD)/vergence-experiment --config $(EXPERIMENT_CONFIG) --protocol moving \
 	  --profile ideal,seed-like --out $(BUILD)/experiments/moving
