@@ -166,7 +166,15 @@ std::optional<ControlCommand> PursuitController::fixate(const vision::StereoFace
   // Geometric's fixation, from where the joints were when the face was seen.
   HeadState seen = head;
   seen.angles = head.exposure_angles;
-  return fixer_.fixation(faces, seen);
+  std::optional<ControlCommand> command = fixer_.fixation(faces, seen);
+  // When it turns the neck, the neck must get there: the fixation keeps pan only below its
+  // deadband, so the eyes were given nothing, and a reversal of just the deadband, which the
+  // planner swallows under HoldIfSmall, left the head 2.7 px off for good (the depth
+  // protocol's 50 cm, from 80).
+  if (command && command->angles.pan_deg != seen.angles.pan_deg) {
+    command->policy[static_cast<int>(Joint::Pan)] = MovePolicy::Decisive;
+  }
+  return command;
 }
 
 std::optional<ControlCommand> PursuitController::update(const vision::StereoFaces& faces,
