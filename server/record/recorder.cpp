@@ -30,6 +30,10 @@ rig::RecordedFrame recordedFrame(const rig::StereoFrame& frame, const loop::Anno
   f.eyes[0].sequence = frame.left.sequence;
   f.eyes[1].t_s = frame.right.timestamp_s;
   f.eyes[1].sequence = frame.right.sequence;
+  f.eyes[0].timestamp_source = frame.left.timestamp_source;
+  f.eyes[0].timing_uncertainty_s = frame.left.timing_uncertainty_s;
+  f.eyes[1].timestamp_source = frame.right.timestamp_source;
+  f.eyes[1].timing_uncertainty_s = frame.right.timing_uncertainty_s;
   f.mode = a.mode;
   f.processed = a.processed;
   f.converged = a.converged;

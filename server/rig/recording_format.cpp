@@ -75,6 +75,15 @@ std::optional<RecordedFace> faceFromJson(const json& faces, const char* eye) {
   return face;
 }
 
+TimestampSource timestampSourceNamed(const json& value, const std::string& path) {
+  for (TimestampSource source : {TimestampSource::Simulated, TimestampSource::Driver,
+                                 TimestampSource::PartHeader, TimestampSource::Arrival}) {
+    if (value.is_string() && value.get<std::string>() == timestampSourceName(source)) return source;
+  }
+  throw std::invalid_argument("\"" + path + "timestamp_source\" is not one of simulated, driver, "
+                              "part_header, arrival");
+}
+
 }  // namespace
 
 const char* streamFile(int eye) {
@@ -89,6 +98,10 @@ json toJson(const RecordedFrame& f) {
                         {"offset", image.offset},
                         {"length", image.length},
                         {"sequence", image.sequence}};
+    if (image.timestamp_source) {
+      eyes[kEyes[eye]]["timestamp_source"] = timestampSourceName(*image.timestamp_source);
+      eyes[kEyes[eye]]["timing_uncertainty_s"] = image.timing_uncertainty_s;
+    }
   }
   json targets = json::object(), predicted = json::object();
   for (Joint joint : kAllJoints) {
@@ -120,6 +133,11 @@ RecordedFrame recordedFrameFromJson(const json& line) {
     f.eyes[eye].length = count(image, path, "length");
     const auto sequence = image.find("sequence");
     if (sequence != image.end()) f.eyes[eye].sequence = count(image, path, "sequence");
+    const auto source = image.find("timestamp_source");
+    if (source != image.end()) {
+      f.eyes[eye].timestamp_source = timestampSourceNamed(*source, path);
+      f.eyes[eye].timing_uncertainty_s = number(image, path, "timing_uncertainty_s");
+    }
   }
   const json& mode = field(line, "", "mode");
   if (!mode.is_string()) throw std::invalid_argument("\"mode\" is not a string");

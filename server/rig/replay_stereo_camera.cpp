@@ -99,6 +99,12 @@ std::optional<StereoFrame> ReplayStereoCamera::deliver(std::size_t index) {
     frame.timestamp_s =
         base_clock_s_ + recorded.eyes[eye].t_s - recording_->frames().front().timeS();
     frame.sequence = sequence_ + 1;
+    // As the recording rig knew it: the replayed loop then trusts each frame's time as the
+    // recorded one did (frames taken while moving are measured only from exact stamps).
+    if (recorded.eyes[eye].timestamp_source) {
+      frame.timestamp_source = *recorded.eyes[eye].timestamp_source;
+      frame.timing_uncertainty_s = recorded.eyes[eye].timing_uncertainty_s;
+    }
   }
   ++sequence_;
   const double time_s = pair.left.timestamp_s;

@@ -131,7 +131,7 @@ TEST(ReplayRoundTrip, AGeometricRunReplayedGeometricDecidesAlike) {
   for (int eye = 0; eye < 2; ++eye) {
     EXPECT_GT(s.faces_both[eye], 30u) << eye;
     ASSERT_TRUE(s.face_mean_px[eye]);
-    EXPECT_LT(*s.face_mean_px[eye], 1.5) << eye;
+    EXPECT_LT(*s.face_mean_px[eye], 1.5) << eye << "\n" << record::formatReport(report, false);
   }
 }
 

@@ -67,6 +67,32 @@ TEST_F(RecordingReader, AGoodRecordingReadsBackExactly) {
   }
 }
 
+// How the recording rig knew each frame's time is kept, and read back; a line without it (an
+// older recording) reads as before, and a source nobody knows is named.
+TEST_F(RecordingReader, EachEyesTimestampSourceIsKeptAndCheckedWhenThere) {
+  editLine(1, [](nlohmann::json& line) {
+    line["left"]["timestamp_source"] = "driver";
+    line["left"]["timing_uncertainty_s"] = 0.004;
+  });
+  {
+    const auto recording = rig::Recording::open(folder_);
+    const rig::RecordedImage& left = recording->frames()[1].eyes[0];
+    ASSERT_TRUE(left.timestamp_source);
+    EXPECT_EQ(*left.timestamp_source, rig::TimestampSource::Driver);
+    EXPECT_DOUBLE_EQ(left.timing_uncertainty_s, 0.004);
+    EXPECT_FALSE(recording->frames()[1].eyes[1].timestamp_source);
+    EXPECT_FALSE(recording->frames()[0].eyes[0].timestamp_source);
+    // Written back as it was read.
+    const nlohmann::json again = rig::toJson(recording->frames()[1]);
+    EXPECT_EQ(again["left"]["timestamp_source"], "driver");
+    EXPECT_FALSE(again["right"].contains("timestamp_source"));
+  }
+  editLine(2, [](nlohmann::json& line) { line["right"]["timestamp_source"] = "sundial"; });
+  const std::string error = openError(folder_);
+  EXPECT_THAT(error, HasSubstr("right.timestamp_source"));
+  EXPECT_THAT(error, HasSubstr("frames.jsonl"));
+}
+
 TEST_F(RecordingReader, NotAFolder) {
   EXPECT_THAT(openError((dir_.path() / "nothing").string()), HasSubstr("nothing: not a folder"));
 }

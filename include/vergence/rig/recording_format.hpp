@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "vergence/rig/camera_timing.hpp"
 #include "vergence/rig/servo_controller.hpp"
 
 namespace vergence::rig {
@@ -29,6 +30,11 @@ struct RecordedImage {
   std::uint64_t offset = 0;  // bytes from the start of the .mjpeg
   std::uint64_t length = 0;
   std::uint64_t sequence = 0;  // the camera's own frame number
+  // How the recording rig knew t_s, so that a replay's loop trusts it as the recording's did
+  // (a frame taken while the horns moved is measured only from exact stamps). Absent in
+  // recordings made before it was kept: those replay as arrival stamps.
+  std::optional<TimestampSource> timestamp_source;
+  double timing_uncertainty_s = 0;
 };
 
 struct RecordedFace {
