@@ -59,8 +59,19 @@ TEST_F(MqttApi, StatusCarriesDepthAnglesAndHealthAndAvailabilityIsRetained) {
   EXPECT_NEAR(s["fixation_mm"]["z"].get<double>(), 600, 30);
   for (const char* joint : {"pan", "tilt", "left", "right"})
     EXPECT_TRUE(s["servos"][joint]["angle_deg"].is_number());
-  EXPECT_EQ(s["health"]["state"], "ok");
-  EXPECT_TRUE(s["health"]["checks"].contains("cameras"));
+  // The cameras and servos are fine; the loop is too unless this machine is too loaded for the
+  // real-time simulated cameras (under half their rate: degraded, and it says so). Under a
+  // load average of 10-18 that happened while other suites ran beside this one.
+  EXPECT_EQ(s["health"]["checks"]["cameras"]["state"], "ok");
+  EXPECT_EQ(s["health"]["checks"]["servos"]["state"], "ok");
+  const json& loop_check = s["health"]["checks"]["loop"];
+  if (loop_check["state"] != "ok") {
+    EXPECT_EQ(loop_check["state"], "degraded") << loop_check.dump();
+    ASSERT_EQ(loop_check["reasons"].size(), 1u) << loop_check.dump();
+    EXPECT_NE(loop_check["reasons"][0].get<std::string>().find("under half the cameras'"), std::string::npos)
+        << loop_check.dump();
+  }
+  EXPECT_EQ(s["health"]["state"], loop_check["state"]);
 
   // A subscriber that comes later finds the head's availability kept by the broker.
   const auto online = client.waitFor(
