@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "vergence/control/joint_angles.hpp"
 #include "vergence/geometry/triangulation.hpp"
 #include "vergence/geometry/uncertainty.hpp"
 
@@ -38,23 +39,42 @@ double calibrationDepthSigmaMm(const ControlContext& context, const geometry::He
   return std::sqrt(std::max(0.0, variance));
 }
 
+namespace {
+
+// Each eye's ray to its face and where the two meet, seen from `angles`.
+struct FaceSight {
+  cv::Vec3d left_ray, right_ray;
+  geometry::Triangulation hit;
+};
+
+std::optional<FaceSight> faceSight(const ControlContext& context, const geometry::HeadAngles& angles,
+                                   const vision::StereoFaces& faces) {
+  if (!faces.both()) return std::nullopt;
+  FaceSight sight;
+  sight.left_ray = context.camera(geometry::Eye::Left).pixelToRay(faces.eyes[0]->centre);
+  sight.right_ray = context.camera(geometry::Eye::Right).pixelToRay(faces.eyes[1]->centre);
+  const auto hit = geometry::triangulateRays(context.head, angles, sight.left_ray, sight.right_ray);
+  if (!hit) return std::nullopt;
+  sight.hit = *hit;
+  return sight;
+}
+
+}  // namespace
+
 std::optional<DepthReading> estimateDepth(const ControlContext& context,
                                           const geometry::HeadAngles& angles,
                                           const vision::StereoFaces& faces,
                                           const std::optional<VergenceCovariance>& calibration) {
-  if (!faces.both()) return std::nullopt;
-  const cv::Vec3d left_ray = context.camera(geometry::Eye::Left).pixelToRay(faces.eyes[0]->centre);
-  const cv::Vec3d right_ray =
-      context.camera(geometry::Eye::Right).pixelToRay(faces.eyes[1]->centre);
-  const auto hit = geometry::triangulateRays(context.head, angles, left_ray, right_ray);
-  if (!hit) return std::nullopt;
+  const auto sight = faceSight(context, angles, faces);
+  if (!sight) return std::nullopt;
+  const auto& [left_ray, right_ray, hit] = *sight;
   DepthReading reading;
-  reading.depth_mm = hit->depth_mm;
-  reading.point_mm = hit->point_mm;
-  reading.ray_gap_mm = hit->ray_gap_mm;
+  reading.depth_mm = hit.depth_mm;
+  reading.point_mm = hit.point_mm;
+  reading.ray_gap_mm = hit.ray_gap_mm;
   reading.refined = faces.match_score.has_value();
   reading.sigma_mm = geometry::depthUncertaintyMm(
-      {hit->depth_mm, context.head.baselineMm(),
+      {hit.depth_mm, context.head.baselineMm(),
        0.5 * (context.camera(geometry::Eye::Left).fx() + context.camera(geometry::Eye::Right).fx()),
        reading.refined ? kRefinedSigmaPx : kBoxSigmaPx, context.servoStepDeg()});
   if (calibration) {
@@ -71,26 +91,18 @@ std::optional<double> poseDepthSigmaMm(const ControlContext& context,
                                        const geometry::HeadAngles& angles,
                                        const vision::StereoFaces& faces,
                                        const std::array<double, 4>& sigma_deg) {
-  if (!faces.both()) return std::nullopt;
-  const cv::Vec3d left_ray = context.camera(geometry::Eye::Left).pixelToRay(faces.eyes[0]->centre);
-  const cv::Vec3d right_ray =
-      context.camera(geometry::Eye::Right).pixelToRay(faces.eyes[1]->centre);
-  const auto hit = geometry::triangulateRays(context.head, angles, left_ray, right_ray);
-  if (!hit) return std::nullopt;
+  const auto sight = faceSight(context, angles, faces);
+  if (!sight) return std::nullopt;
+  const auto& [left_ray, right_ray, hit] = *sight;
   double variance = 0;
   for (Joint joint : kAllJoints) {
     const double sigma = sigma_deg[static_cast<int>(joint)];
     if (sigma <= 0) continue;
     geometry::HeadAngles moved = angles;
-    switch (joint) {
-      case Joint::Pan: moved.pan_deg += sigma; break;
-      case Joint::Tilt: moved.tilt_deg += sigma; break;
-      case Joint::Left: moved.left_deg += sigma; break;
-      case Joint::Right: moved.right_deg += sigma; break;
-    }
+    jointAngle(moved, joint) += sigma;
     const auto other = geometry::triangulateRays(context.head, moved, left_ray, right_ray);
     if (!other) return std::nullopt;
-    variance += (other->depth_mm - hit->depth_mm) * (other->depth_mm - hit->depth_mm);
+    variance += (other->depth_mm - hit.depth_mm) * (other->depth_mm - hit.depth_mm);
   }
   return std::sqrt(variance);
 }

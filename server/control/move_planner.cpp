@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "vergence/control/joint_angles.hpp"
 #include "vergence/geometry/joint_mapping.hpp"
 
 namespace vergence::control {
@@ -18,16 +19,6 @@ namespace {
 // such horns read 150 cm 1.5 % long after calibration; with this margin 0.2 % short.)
 int viaStep(const JointConfig& joint) {
   return static_cast<int>(std::ceil(1.5 * joint.deadband_qus)) + 1;
-}
-
-double angleOf(const geometry::HeadAngles& a, Joint joint) {
-  switch (joint) {
-    case Joint::Pan: return a.pan_deg;
-    case Joint::Tilt: return a.tilt_deg;
-    case Joint::Left: return a.left_deg;
-    case Joint::Right: return a.right_deg;
-  }
-  return 0;
 }
 
 // The overshoot target: past the wanted one in the direction of travel, or (at a limit) the
@@ -66,9 +57,9 @@ MovePlan planMove(const ControlContext& context, const rig::JointPositions& curr
   for (Joint joint : kAllJoints) {
     const int i = static_cast<int>(joint);
     const JointConfig& config = context.servos.joint(joint);
-    if (!std::isfinite(angleOf(command.angles, joint))) continue;  // a degenerate solution: hold
+    if (!std::isfinite(jointAngle(command.angles, joint))) continue;  // a degenerate solution: hold
     bool limited = false;
-    const int wanted = context.clampedPositionOf(joint, angleOf(command.angles, joint), &limited);
+    const int wanted = context.clampedPositionOf(joint, jointAngle(command.angles, joint), &limited);
     plan.at_limit[i] = limited;
     const int delta = std::abs(wanted - current[i]);
     if (delta == 0) continue;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vergence/control/joint_angles.hpp"
 #include "vergence/control/aim.hpp"
 #include "vergence/control/settle_model.hpp"
 #include "vergence/geometry/triangulation.hpp"
@@ -13,25 +14,6 @@ namespace vergence::control {
 namespace {
 
 constexpr double kRadPerDeg = M_PI / 180.0;
-
-double angleOf(const geometry::HeadAngles& a, Joint joint) {
-  switch (joint) {
-    case Joint::Pan: return a.pan_deg;
-    case Joint::Tilt: return a.tilt_deg;
-    case Joint::Left: return a.left_deg;
-    case Joint::Right: return a.right_deg;
-  }
-  return 0;
-}
-
-void setAngle(geometry::HeadAngles& a, Joint joint, double angle_deg) {
-  switch (joint) {
-    case Joint::Pan: a.pan_deg = angle_deg; break;
-    case Joint::Tilt: a.tilt_deg = angle_deg; break;
-    case Joint::Left: a.left_deg = angle_deg; break;
-    case Joint::Right: a.right_deg = angle_deg; break;
-  }
-}
 
 }  // namespace
 
@@ -105,7 +87,7 @@ double PursuitController::travelS(const geometry::HeadAngles& from,
                                   const geometry::HeadAngles& to) const {
   double slowest = 0;
   for (Joint joint : kAllJoints) {
-    const double qus = std::abs(angleOf(to, joint) - angleOf(from, joint)) * context_.qusPerDegree(joint);
+    const double qus = std::abs(jointAngle(to, joint) - jointAngle(from, joint)) * context_.qusPerDegree(joint);
     if (!std::isfinite(qus)) continue;
     slowest = std::max(slowest, SettleModel::travelTimeS(context_.servos.joint(joint), qus));
   }
@@ -118,10 +100,10 @@ geometry::HeadAngles PursuitController::worthMoving(const geometry::HeadAngles& 
                              context_.camera(geometry::Eye::Right).fx());
   geometry::HeadAngles out = wanted;
   for (Joint joint : kAllJoints) {
-    const double shift_px = std::abs(angleOf(wanted, joint) - angleOf(current, joint)) * kRadPerDeg * fx;
+    const double shift_px = std::abs(jointAngle(wanted, joint) - jointAngle(current, joint)) * kRadPerDeg * fx;
     const bool eye = joint == Joint::Left || joint == Joint::Right;
     if (shift_px < (eye ? kWorthMovingEyePx : kWorthMovingNeckPx)) {
-      setAngle(out, joint, angleOf(current, joint));
+      jointAngle(out, joint) = jointAngle(current, joint);
     }
   }
   return out;

@@ -10,6 +10,7 @@
 #include "vergence/control/controller_factory.hpp"
 #include "vergence/control/depth_estimator.hpp"
 #include "vergence/control/image_motion.hpp"
+#include "vergence/control/joint_angles.hpp"
 #include "vergence/control/move_planner.hpp"
 #include "vergence/geometry/joint_mapping.hpp"
 #include "vergence/geometry/triangulation.hpp"
@@ -175,12 +176,7 @@ void LoopCycle::jog(Joint joint, double delta_deg) {
   rig::JointPositions from = targets_;
   if (pending_return_) from[static_cast<int>(joint)] = (*pending_return_)[static_cast<int>(joint)];
   geometry::HeadAngles a = context_.anglesOf(from);
-  switch (joint) {
-    case Joint::Pan: a.pan_deg += delta_deg; break;
-    case Joint::Tilt: a.tilt_deg += delta_deg; break;
-    case Joint::Left: a.left_deg += delta_deg; break;
-    case Joint::Right: a.right_deg += delta_deg; break;
-  }
+  control::jointAngle(a, joint) += delta_deg;
   commandAngles(a);
   last_command_ = "jog";
 }
