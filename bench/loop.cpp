@@ -1,6 +1,8 @@
 // The control loop on the simulated head tracking a figure-eight: cycles per second and time
 // per cycle in stepped simulation; cycles per second, capture-to-command latency (median,
-// p99) and the share of frames dropped in real-time simulation (30 fps, two 640x480 eyes).
+// p99: from the later eye's arrival, the server's part, and from the exposure, which adds the
+// simulated eyes' rendering as a real camera adds its pipeline) and the share of frames dropped
+// in real-time simulation (30 fps, two 640x480 eyes).
 #include "vergence/build_paths.hpp"
 #include <algorithm>
 #include <chrono>
@@ -64,13 +66,16 @@ void realtime(double seconds) {
   loop.start();
   std::this_thread::sleep_for(std::chrono::seconds(2));  // acquire first
   const auto first = loop.status();
-  std::vector<double> latency;
+  std::vector<double> latency, command_latency;
   std::uint64_t last_processed = first.frames_processed;
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   while (std::chrono::steady_clock::now() < end) {
     const auto s = loop.status();
     // latency_ms belongs to the last processed (not skipped) frame.
-    if (s.frames_processed != last_processed) latency.push_back(s.latency_ms);
+    if (s.frames_processed != last_processed) {
+      latency.push_back(s.latency_ms);
+      command_latency.push_back(s.command_latency_ms);
+    }
     last_processed = s.frames_processed;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -84,11 +89,13 @@ void realtime(double seconds) {
                                              last.cameras.right.dropped - first.cameras.right.dropped);
   std::printf("real time (30 fps): %.1f cycles/s (%.1f searched and controlled, %.0f %% of the "
               "frames, %.0f %% while moving) over %.0f s, "
-              "loop_hz %.1f; capture-to-command "
-              "latency median %.1f ms, p99 %.1f ms (%zu samples); frames dropped %.1f %% "
+              "loop_hz %.1f; capture (the later eye's arrival) to command median %.1f ms, "
+              "p99 %.1f ms; exposure to command (the simulated eye's rendering included) "
+              "median %.1f ms, p99 %.1f ms (%zu samples); frames dropped %.1f %% "
               "(%.0f of %.0f per eye); target %s\n",
               frames / seconds, processed / seconds, frames > 0 ? 100 * processed / frames : 0.0,
               frames > 0 ? 100 * moving / frames : 0.0, seconds, last.loop_hz,
+              percentile(command_latency, 0.5), percentile(command_latency, 0.99),
               percentile(latency, 0.5),
               percentile(latency, 0.99), latency.size(),
               delivered > 0 ? 100.0 * dropped / (2 * delivered) : 0.0, dropped / 2, delivered,

@@ -315,7 +315,9 @@ function learntFrom(learning) {
 function updateSystem(s) {
   $('sys-loop').textContent = `${fmt(s.loop_hz, 1)} Hz`;
   $('sys-detect').textContent = `${fmt(s.detect_ms, 1)} ms`;
-  $('sys-latency').textContent = `${fmt(s.latency_ms, 1)} ms`;
+  // Exposure to command, and the server's part of it (the later eye's arrival to the command).
+  $('sys-latency').textContent = `${fmt(s.latency_ms, 1)} ms (server ${fmt(s.command_latency_ms, 1)})`;
+  $('sys-latency').title = 'exposure to command; in brackets the later eye\'s arrival to the command';
   const c = s.cameras || {};
   $('sys-cameras').textContent = c.left ? `${fmt(c.left.fps, 0)} / ${fmt(c.right.fps, 0)} fps` : '–';
   $('sys-timing').textContent = c.left ? `${cameraTiming(c.left)} / ${cameraTiming(c.right)}` : '–';

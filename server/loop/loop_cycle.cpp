@@ -499,7 +499,10 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
                                                            {{finder_.gray(0), finder_.gray(1)}})
                            : controller_->update(faces, head);
   if (command) apply(*command, faces, head.exposure_angles);
-  latency_ms_ = 1000.0 * std::max(0.0, rig_.clock().now() - frame.left.timestamp_s);
+  const double commanded_s = rig_.clock().now();
+  latency_ms_ = 1000.0 * std::max(0.0, commanded_s - frame.left.timestamp_s);
+  command_latency_ms_ =
+      1000.0 * std::max(0.0, commanded_s - std::max(frame.left.arrival_s, frame.right.arrival_s));
   {
     std::lock_guard lock(status_mutex_);
     status_.match_score = faces.match_score;
@@ -597,6 +600,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.target = target_;
   s.settling = settling;
   s.latency_ms = latency_ms_;
+  s.command_latency_ms = command_latency_ms_;
   s.detect_ms = detect_ms_;
   s.frames_skipped_settling = skipped_;
   s.frames_still_check = still_checks_;

@@ -107,6 +107,7 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"target", s.target},
       {"settling", s.settling},
       {"latency_ms", s.latency_ms},
+      {"command_latency_ms", s.command_latency_ms},
       {"detect_ms", s.detect_ms},
       {"frames_skipped_settling", s.frames_skipped_settling},
       {"frames_still_check", s.frames_still_check},

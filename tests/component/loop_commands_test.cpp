@@ -129,6 +129,22 @@ TEST(LoopCommands, AFrameOfUncertainTimingIsStillOnlyOnceItsEarliestExposureIs) 
             static_cast<std::uint64_t>(std::floor(rig::kUnknownArrivalLatencyUncertaintyS * 30)));
 }
 
+// The status's latency is exposure to command, the camera's own delay included; its
+// command_latency_ms is the server's part alone, from the later eye's arrival. On the stepped
+// clock the server takes no time, so all of a 120 ms camera's delay is the camera's.
+TEST(LoopCommands, TheStatusKeepsTheCamerasDelayApartFromTheServers) {
+  Config config = steppedConfig(100, "geometric");
+  config.sim.latency_ms = 120;
+  SimLoop sim(config);
+  stepFrames(sim.loop, 20);
+  const LoopStatus status = sim.loop.status();
+  ASSERT_GT(status.frames_processed, 0u);
+  EXPECT_NEAR(status.latency_ms, 120, 1000.0 / config.cameras.fps);
+  EXPECT_GE(status.latency_ms, 120 - 1e-6);
+  EXPECT_NEAR(status.command_latency_ms, 0, 1e-6);
+  EXPECT_DOUBLE_EQ(toJson(status)["command_latency_ms"].get<double>(), status.command_latency_ms);
+}
+
 TEST(LoopCommands, RecenterWorksInEveryModeAndTheControllerStartsAgain) {
   SimLoop sim(steppedConfig(100, "geometric"));
   ASSERT_TRUE(fixateOn(sim.loop, *sim.rig, {150, 0, 400}).converged);

@@ -134,6 +134,7 @@ class LoopCycle {
   double last_frame_time_ = -1;
   double loop_hz_ = 0;
   double latency_ms_ = 0;
+  double command_latency_ms_ = 0;
   double detect_ms_ = 0;
   std::uint64_t frame_ = 0;     // processed stereo frames (the contract's `frame`)
   std::uint64_t received_ = 0;

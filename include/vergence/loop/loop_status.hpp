@@ -69,7 +69,12 @@ struct LoopStatus {
   std::string target = "searching";  // searching | tracking | lost
   // The last frame was exposed before the servos settled: skipped, or measured while moving.
   bool settling = false;
-  double latency_ms = 0;             // capture to command, last cycle
+  // Exposure to command, last cycle: the camera's own delay (its pipeline, a simulated eye's
+  // rendering) and the server's work together.
+  double latency_ms = 0;
+  // The later eye's arrival to the command (or to the cycle's end when none was sent), last
+  // cycle: the server's own share, waiting for the loop included, which no camera can hide.
+  double command_latency_ms = 0;
   double detect_ms = 0;              // both eyes, last cycle
   std::uint64_t frames_skipped_settling = 0;  // exposed while moving and not used
   // Of those, the frames held back after a move until the faces stood still (cameras whose
