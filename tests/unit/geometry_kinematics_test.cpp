@@ -153,6 +153,34 @@ TEST(Triangulation, ProjectThenTriangulateRoundTrips) {
   EXPECT_EQ(tested, 500);
 }
 
+// An eye pitched against the other (no joint can take that out; uncalibrated, a foreign head
+// had 11 px of it) skews the rays apart vertically. The depth is the horizontal disparity's:
+// the closest approach in space came out short (9 % at 140 cm for 1.5 degrees).
+TEST(Triangulation, AVerticalDisparityDoesNotShortenTheDepth) {
+  const CameraModel cam = CameraModel::fromFov(640, 480, 75);
+  const cv::Matx33d pitch = rotationAboutX(1.5 * kDeg);
+  for (const double z : {300.0, 800.0, 1400.0}) {
+    for (const double x : {-200.0, 0.0, 150.0}) {
+      const HeadKinematics head(100);
+      const cv::Vec3d p{x, 40, z};
+      const auto aim = head.lookAt({0, 0, z});
+      ASSERT_TRUE(aim);
+      const auto pl = projectInto(head, cam, *aim, Eye::Left, p);
+      const auto pr = projectInto(head, cam, *aim, Eye::Right, p);
+      ASSERT_TRUE(pl && pr);
+      const cv::Vec3d skewed = pitch * cam.pixelToRay(*pr);  // the right eye pitched 1.5 deg
+      const auto t = triangulateRays(head, *aim, cam.pixelToRay(*pl), skewed);
+      ASSERT_TRUE(t) << p;
+      // Within 1 %: a pitched eye's rays far off its axis do lean sideways a little (0.6 % at
+      // 34 degrees off), where the closest approach was 9 % short straight ahead at 140 cm.
+      EXPECT_NEAR(t->depth_mm, head.depthOf(*aim, p), 1e-2 * z) << p;
+      EXPECT_NEAR(t->point_mm[0], p[0], 1e-2 * z) << p;
+      // The gap says how far apart the rays pass: about the pitch times the distance.
+      EXPECT_NEAR(t->ray_gap_mm, z * std::tan(1.5 * kDeg), 0.2 * z * std::tan(1.5 * kDeg)) << p;
+    }
+  }
+}
+
 TEST(Triangulation, BothMethodsAgreeWhenFixated) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> x(-300, 300), z(150, 1500);
