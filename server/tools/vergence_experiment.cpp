@@ -34,6 +34,7 @@ constexpr const char* kUsage =
     "N]\n"
     "                           [--out DIR] [--quiet] [--protocol depth|moving]\n"
     "                           [--calibrate LIST] [--chessboard] [--latency LIST]\n"
+    "                           [--scenario LIST]\n"
     "  --config FILE     the simulated rig to run on (default: built-in defaults); sim.realtime "
     "is\n"
     "                    forced to false: the simulation is stepped, as fast as the machine "
@@ -61,6 +62,8 @@ constexpr const char* kUsage =
     "  --protocol moving issue 11's moving targets (figure-eight at 100 and 300 mm/s, a step from\n"
     "                    150 to 30 cm) for every automatic mode (or those --mode lists); writes\n"
     "                    moving.json, moving.csv and moving.md\n"
+    "  --scenario LIST   with --protocol moving, only the scenarios whose name contains one of\n"
+    "                    these, e.g. 300 (the figure-eight at 300 mm/s) or step\n"
     "Exit status: 0 when every run completed, 1 when one ended early, 2 on bad arguments.\n";
 
 struct Arguments {
@@ -78,6 +81,8 @@ struct Arguments {
   // Camera latencies to run at (ms): arrival stamps only, the latency unknown to the loop
   // unless cameras.latency_ms says it. Empty: the configuration's cameras as they are.
   std::vector<double> latencies_ms;
+  // Moving scenarios to run (a part of each name); empty: all of them.
+  std::vector<std::string> scenarios;
 };
 
 // The configuration for one latency of --latency (nullopt: as configured), and its label.
@@ -181,6 +186,9 @@ Arguments parseArguments(int argc, char** argv) {
       for (const std::string& item : splitList(value)) {
         args.latencies_ms.push_back(item == "0" ? 0.0 : positiveNumber("--latency", item));
       }
+    } else if (arg == "--scenario") {
+      args.scenarios = splitList(value);
+      if (args.scenarios.empty()) throw std::invalid_argument("--scenario: give at least one name");
     } else if (arg == "--calibrate") {
       args.calibrate_mm.clear();
       for (const auto& item : splitList(value))
@@ -350,7 +358,15 @@ experiment::RunOutput runOne(const Config& config, const std::string& mode, cons
 // Every mode on every scenario, each on a fresh rig.
 int runMoving(const Config& base, const Arguments& args) {
   std::vector<experiment::MovingResult> results;
-  const auto scenarios = experiment::movingScenarios();
+  std::vector<experiment::MovingScenario> scenarios;
+  for (const auto& scenario : experiment::movingScenarios()) {
+    const bool wanted = args.scenarios.empty() ||
+                        std::any_of(args.scenarios.begin(), args.scenarios.end(), [&](const std::string& part) {
+                          return scenario.name.find(part) != std::string::npos;
+                        });
+    if (wanted) scenarios.push_back(scenario);
+  }
+  if (scenarios.empty()) throw std::invalid_argument("--scenario: no moving scenario matches");
   const std::size_t latencies = std::max<std::size_t>(1, args.latencies_ms.size());
   for (std::size_t li = 0; li < latencies; ++li) {
     const std::optional<double> latency = latencyAt(args, li);

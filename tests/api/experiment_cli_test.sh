@@ -16,6 +16,8 @@ set +e
 [ "$rc" -eq 2 ] && grep -q '"abc" is not a distance' "$WORK/bad.err" || fail "a bad distance is not refused by name"
 "$EXP" --mode manual >/dev/null 2>"$WORK/manual.err"; rc=$?
 [ "$rc" -eq 2 ] && grep -q "not an automatic mode" "$WORK/manual.err" || fail "manual mode is not refused"
+"$EXP" --protocol moving --scenario nothing >/dev/null 2>"$WORK/scenario.err"; rc=$?
+[ "$rc" -eq 2 ] && grep -q "no moving scenario matches" "$WORK/scenario.err" || fail "a scenario matching none is not refused"
 set -e
 
 write_config "$WORK/config.json"
