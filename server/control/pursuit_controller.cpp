@@ -162,13 +162,19 @@ std::optional<ControlCommand> PursuitController::fixate(const vision::StereoFace
 std::optional<ControlCommand> PursuitController::update(const vision::StereoFaces& faces,
                                                         const HeadState& head) {
   rhythm_.observe(head.exposure_s);
-  if (filter_.initialised() && head.exposure_s - last_seen_s_ > kForgetAfterS) {
-    filter_.reset();
-    recent_.clear();
-    pursuing_ = false;
-  }
   std::optional<ControlCommand> command;
   if (!faces.both()) {
+    // Forgotten only on a frame that shows no face: the frames between two measured ones may
+    // be skipped for longer than this (a camera 150 ms late, its latency learnt, measures one
+    // frame in 0.57 s), and a face seen again after such a gap is the filter's gate to judge,
+    // whose prediction has grown uncertain with the gap (it starts afresh when the face is
+    // elsewhere). Forgetting on the gap itself restarted the track on every frame there: no
+    // velocity, never a pursuit.
+    if (filter_.initialised() && head.exposure_s - last_seen_s_ > kForgetAfterS) {
+      filter_.reset();
+      recent_.clear();
+      pursuing_ = false;
+    }
     command = acquisition_.update(faces, head);
   } else {
     acquisition_.found();

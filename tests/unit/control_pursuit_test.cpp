@@ -169,6 +169,28 @@ TEST(PursuitController, ATrackNotSeenForAWhileIsForgotten) {
   EXPECT_FALSE(pursuit.pursuing());
 }
 
+// A camera whose latency is learnt hands over one frame in 0.57 s at 150 ms (only frames at rest
+// are measured): the frames between are not frames without the face, and the track must live
+// through them. Forgotten on the gap, it restarted on every frame and never had a velocity.
+TEST(PursuitController, ATrackMeasuredFarApartIsKeptAndPursued) {
+  const ControlContext c = defaultContext();
+  PursuitController pursuit(c);
+  const MovingFace face{};
+  const double gap = PursuitController::kForgetAfterS + 0.1;
+  geometry::HeadAngles angles = *c.head.lookAt(face.at(0));
+  for (int i = 0; i < 8; ++i) {
+    const double t = i * gap;
+    if (const auto command = pursuit.update(observe(c, angles, face.at(t)), HeadState(angles, t))) {
+      angles = command->angles;
+    }
+  }
+  EXPECT_TRUE(pursuit.pursuing());
+  EXPECT_NEAR(pursuit.filter().velocity()[0], face.velocity[0], 20.0);
+  // A frame without the face that long after the last that showed it still forgets the track.
+  pursuit.update(vision::StereoFaces{}, HeadState(angles, 8 * gap));
+  EXPECT_FALSE(pursuit.filter().initialised());
+}
+
 // A wild centre (a detector's garbage, a division by zero upstream) must not poison the
 // track: every later command would be NaN.
 TEST(PursuitController, NonsenseFacesNeverPoisonTheTrack) {

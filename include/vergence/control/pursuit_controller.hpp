@@ -40,7 +40,8 @@ class PursuitController final : public Controller {
   // deadband, 2.6 px, the eyes stayed converged as they were when the pursuit began).
   static constexpr double kWorthMovingNeckPx = 0.5;
   static constexpr double kWorthMovingEyePx = 1.0;
-  // Without a face for this long the track is forgotten (the next face starts a new one).
+  // A frame without a face this long after the last that showed it forgets the track (the
+  // next face starts a new one).
   static constexpr double kForgetAfterS = 0.5;
 
   explicit PursuitController(const ControlContext& context);
