@@ -27,13 +27,21 @@ TargetFilter::Mat6 TargetFilter::transition(double dt) const {
 }
 
 TargetFilter::Mat6 TargetFilter::processNoise(double dt) const {
-  const double q = accel_sigma_ * accel_sigma_;
-  const double dt2 = dt * dt, dt3 = dt2 * dt, dt4 = dt3 * dt;
+  // White acceleration integrated over the interval (the continuous model's x: dt^3/3,
+  // xv: dt^2/2, v: dt), its density set so that the velocity changes by the acceleration's
+  // sigma times dt over it (a bounded acceleration, not a random walk's sqrt(dt)). One constant
+  // acceleration per interval (x: dt^4/4, xv: dt^3/2, v: dt^2) is the same at the frame period
+  // but ties velocity to position completely: after a gap between measurements (a camera
+  // whose frames are measured only at rest, 0.17 s apart) one position fixed the velocity at
+  // twice the mean speed over the gap with no uncertainty left, the next, truthful, frame was
+  // rejected as an outlier, and the aim ran 100 mm ahead of the face.
+  const double q = accel_sigma_ * accel_sigma_ * dt;
+  const double dt2 = dt * dt, dt3 = dt2 * dt;
   Mat6 n = Mat6::zeros();
   for (int i = 0; i < 3; ++i) {
-    n(i, i) = q * dt4 / 4;
-    n(i, i + 3) = n(i + 3, i) = q * dt3 / 2;
-    n(i + 3, i + 3) = q * dt2;
+    n(i, i) = q * dt3 / 3;
+    n(i, i + 3) = n(i + 3, i) = q * dt2 / 2;
+    n(i + 3, i + 3) = q * dt;
   }
   return n;
 }

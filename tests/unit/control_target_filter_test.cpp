@@ -72,6 +72,27 @@ TEST(TargetFilter, AnUncertainMeasurementMovesTheEstimateLess) {
   EXPECT_GT(moved[1], 0.0);
 }
 
+// A still face sets off at 300 mm/s and the next measurement comes 0.2 s later (frames measured
+// only at rest, on a camera whose latency is learnt). One position after a gap does not tell the
+// velocity: the estimate stays near the mean speed over the gap and uncertain. With one constant
+// acceleration per interval it was twice the mean speed with no uncertainty left, the next,
+// truthful, frame was rejected as an outlier and the aim ran 100 mm ahead of the face.
+TEST(TargetFilter, OnePositionAfterAGapLeavesTheVelocityUncertain) {
+  TargetFilter filter;
+  const cv::Vec3d p(0, 0, 600);
+  const cv::Matx33d r = TargetFilter::pointCovariance(p, 1.0, 1.0);
+  for (int i = 0; i <= 30; ++i) filter.update(i / 30.0, p, r);
+  const double gap = 0.2, speed = 300;
+  ASSERT_TRUE(filter.update(1.0 + gap, p + cv::Vec3d(speed * gap, 0, 0), r));
+  EXPECT_GT(filter.velocity()[0], 0.0);
+  EXPECT_LT(filter.velocity()[0], 1.6 * speed);
+  EXPECT_GT(std::sqrt(filter.velocityCovariance()(0, 0)),
+            0.25 * TargetFilter::kDefaultAccelSigma * gap);
+  // The face went on at the same speed: the track takes it and its speed comes closer.
+  EXPECT_TRUE(filter.update(1.0 + 2 * gap, p + cv::Vec3d(2 * speed * gap, 0, 0), r));
+  EXPECT_LT(std::abs(filter.velocity()[0] - speed), 0.3 * speed);
+}
+
 TEST(TargetFilter, PointCovarianceIsLongAlongTheLineOfSight) {
   const cv::Matx33d c = TargetFilter::pointCovariance({0, 0, 1000}, 1.0, 10.0);
   EXPECT_NEAR(c(2, 2), 100.0, 1e-9);
