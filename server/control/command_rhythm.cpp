@@ -30,6 +30,15 @@ void CommandRhythm::observe(double exposure_s) {
   last_commanded_ = false;
 }
 
+void CommandRhythm::limitCycle(double longest_s) {
+  // The frame handed over next is a whole number of periods on, at least one: a wait shorter
+  // than a period still lasts until the next frame (frames measured while moving, a cycle of
+  // one frame, are left as they are).
+  double longest = std::max(0.0, longest_s);
+  if (frame_period_s_) longest = *frame_period_s_ * std::max(1.0, std::ceil(longest / *frame_period_s_ - kEdgeS));
+  if (cycle_s_ && *cycle_s_ > longest) cycle_s_ = longest;
+}
+
 double CommandRhythm::aimDelayS(double effect_delay_s, double fallback_cycle_s) const {
   const double delay = std::max(0.0, effect_delay_s);
   const double cycle = std::max(0.0, cycle_s_.value_or(fallback_cycle_s));

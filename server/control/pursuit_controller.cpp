@@ -121,8 +121,14 @@ std::optional<ControlCommand> PursuitController::pursue(const HeadState& head) {
   const auto now = aimAfter(latency);
   if (!now) return std::nullopt;
   const double effect = latency + travelS(head.angles, *now);
-  // Until a cycle was seen, the loop waits for the horns to settle before the next frame.
-  const double delay = rhythm_.aimDelayS(effect, effect + context_.control.settle_margin_s);
+  // Until a cycle was seen, the loop waits for the horns to settle before the next frame; at a
+  // pursuit's start, a longer cycle (the fixation's) is cut to that.
+  const double settled = effect + context_.control.settle_margin_s;
+  if (onset_) {
+    onset_ = false;
+    rhythm_.limitCycle(settled);
+  }
+  const double delay = rhythm_.aimDelayS(effect, settled);
   const auto wanted = aimAfter(delay);
   if (!wanted) return std::nullopt;
   ControlCommand command;
@@ -183,7 +189,13 @@ std::optional<ControlCommand> PursuitController::update(const vision::StereoFace
         last_seen_s_ = head.exposure_s;
       }
     }
+    const bool was_pursuing = pursuing_;
     updatePursuing(head.exposure_s);
+    // A pursuit begins. The fixation's cycle (a decisive move's two halves, each waited out
+    // for a frame at rest) is not the pursuit's, whose single moves the loop waits out for at
+    // most their travel and the settle margin: aimed by it, the first pursuit commands on a
+    // camera with a learnt latency looked 0.4 to 0.5 s ahead and lost the face.
+    if (pursuing_ && !was_pursuing) onset_ = true;
     command = pursuing_ ? pursue(head) : fixate(faces, head);
   }
   if (command) rhythm_.commanded();

@@ -64,6 +64,46 @@ TEST(CommandRhythm, ACommandEveryFrameAimsOneFrameAhead) {
   EXPECT_NEAR(rhythm.aimDelayS(0.002, 1.0), kPeriod, 1e-12);
 }
 
+// A fixation's cycle (a decisive move's two halves, each waited out at 0.68 s on a camera whose
+// latency is learnt) does not carry over to a pursuit's single moves: it is cut to the longest
+// the loop waits for one of those, and a shorter one stays.
+TEST(CommandRhythm, ACycleIsLimitedToTheLongestTheNextCommandsWait) {
+  CommandRhythm rhythm;
+  rhythm.observe(0);
+  rhythm.observe(kPeriod);
+  rhythm.commanded();
+  rhythm.observe(kPeriod + 0.68);
+  rhythm.limitCycle(0.1);
+  ASSERT_TRUE(rhythm.cycleS());
+  EXPECT_NEAR(*rhythm.cycleS(), 0.1, 1e-12);
+  rhythm.limitCycle(0.3);
+  EXPECT_NEAR(*rhythm.cycleS(), 0.1, 1e-12);
+  EXPECT_NEAR(*rhythm.framePeriodS(), kPeriod, 1e-12);
+  CommandRhythm unseen;
+  unseen.limitCycle(0.1);
+  EXPECT_FALSE(unseen.cycleS());
+}
+
+// With the frame period known the wait lasts until a frame: 70 ms at 30 frames a second is three
+// periods, and a cycle of one frame (frames measured while moving) stays one frame even when the
+// move itself would settle within 30 ms.
+TEST(CommandRhythm, TheLimitIsRoundedUpToWholeFrames) {
+  CommandRhythm rhythm;
+  rhythm.observe(0);
+  rhythm.observe(kPeriod);
+  rhythm.commanded();
+  rhythm.observe(kPeriod + 0.68);
+  rhythm.limitCycle(0.070);
+  EXPECT_NEAR(*rhythm.cycleS(), 3 * kPeriod, 1e-12);
+  CommandRhythm every;
+  for (int i = 0; i < 5; ++i) {
+    every.observe(i * kPeriod);
+    every.commanded();
+  }
+  every.limitCycle(0.030);
+  EXPECT_NEAR(*every.cycleS(), kPeriod, 1e-12);
+}
+
 TEST(CommandRhythm, ATwiceStampedFrameIsNoPeriodAndResetForgets) {
   CommandRhythm rhythm;
   rhythm.observe(1.0);

@@ -21,6 +21,10 @@ class CommandRhythm {
   void observe(double exposure_s);
   // The frame observed last led to a command: the interval to the next one is a cycle.
   void commanded() { last_commanded_ = true; }
+  // The cycle learnt so far is at most `longest_s` from now on, rounded up to whole frame
+  // periods (commands of another kind are to come, which the loop waits out for no longer than
+  // that). The frame period stays.
+  void limitCycle(double longest_s);
 
   // The camera's frame period (the shortest interval between frames handed over); nullopt
   // before two consecutive frames were seen.

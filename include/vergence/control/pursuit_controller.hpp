@@ -86,6 +86,7 @@ class PursuitController final : public Controller {
   std::deque<TrackPoint> recent_;
   CommandRhythm rhythm_;
   bool pursuing_ = false;
+  bool onset_ = false;  // the next pursue() is a pursuit's first
   double last_seen_s_ = 0;
 };
 
