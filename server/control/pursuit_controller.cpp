@@ -32,6 +32,7 @@ void PursuitController::reset() {
   filter_.reset();
   recent_.clear();
   rhythm_.reset();
+  lead_.reset();
   pursuing_ = false;
 }
 
@@ -113,8 +114,15 @@ std::optional<ControlCommand> PursuitController::pursue(const HeadState& head) {
   // The frame reached us this long after its exposure: the camera's latency (what the loop
   // knows of it: an unknown one, stamped on arrival, reads as none) and the search's time.
   const double latency = std::max(0.0, head.time_s - head.exposure_s);
+  // Ahead along the track's velocity by as much of the lead as the track has borne out
+  // (lead_check.hpp): all of it with frames every period, less when frames far apart give a
+  // velocity that turns over within the lead.
+  const cv::Vec3d gain = lead_.gain();
+  const auto leadTo = [&](double delay_s) {
+    return filter_.positionAt(head.exposure_s + delay_s) - filter_.position();
+  };
   const auto aimAfter = [&](double delay_s) {
-    return aimAt(context_, filter_.positionAt(head.exposure_s + delay_s), head.angles);
+    return aimAt(context_, filter_.position() + gain.mul(leadTo(delay_s)), head.angles);
   };
   // How far the joints go decides when they get there; the face's motion over that travel
   // is small against the move, so one guess (aimed at the face now) is enough.
@@ -131,6 +139,7 @@ std::optional<ControlCommand> PursuitController::pursue(const HeadState& head) {
   const double delay = rhythm_.aimDelayS(effect, settled);
   const auto wanted = aimAfter(delay);
   if (!wanted) return std::nullopt;
+  lead_.aimed(filter_.time(), filter_.position(), head.exposure_s + delay, leadTo(delay));
   ControlCommand command;
   command.angles = worthMoving(*wanted, head.angles);
   command.reason = "pursue";
@@ -179,6 +188,7 @@ std::optional<ControlCommand> PursuitController::update(const vision::StereoFace
     if (filter_.initialised() && head.exposure_s - last_seen_s_ > kForgetAfterS) {
       filter_.reset();
       recent_.clear();
+      lead_.reset();
       pursuing_ = false;
     }
     command = acquisition_.update(faces, head);
@@ -187,6 +197,7 @@ std::optional<ControlCommand> PursuitController::update(const vision::StereoFace
     if (const auto seen = measure(faces, head)) {
       if (filter_.update(head.exposure_s, seen->point_mm, seen->covariance)) {
         last_seen_s_ = head.exposure_s;
+        lead_.measured(filter_.time(), filter_.position());
       }
     }
     const bool was_pursuing = pursuing_;
@@ -194,8 +205,12 @@ std::optional<ControlCommand> PursuitController::update(const vision::StereoFace
     // A pursuit begins. The fixation's cycle (a decisive move's two halves, each waited out
     // for a frame at rest) is not the pursuit's, whose single moves the loop waits out for at
     // most their travel and the settle margin: aimed by it, the first pursuit commands on a
-    // camera with a learnt latency looked 0.4 to 0.5 s ahead and lost the face.
-    if (pursuing_ && !was_pursuing) onset_ = true;
+    // camera with a learnt latency looked 0.4 to 0.5 s ahead and lost the face. What the lead
+    // check saw before (an approach's apparent motion, an earlier pursuit) is not this motion.
+    if (pursuing_ && !was_pursuing) {
+      onset_ = true;
+      lead_.reset();
+    }
     command = pursuing_ ? pursue(head) : fixate(faces, head);
   }
   if (command) rhythm_.commanded();

@@ -18,8 +18,9 @@ namespace {
 using loop::testing::SimLoop;
 using loop::testing::steppedConfig;
 
-MovingResult run(const std::string& mode, const MovingScenario& scenario) {
-  SimLoop sim(steppedConfig(100, "geometric"));
+MovingResult run(const std::string& mode, const MovingScenario& scenario,
+                 const Config& config = steppedConfig(100, "geometric")) {
+  SimLoop sim(config);
   SteppedObserver observer(sim.loop);
   MovingResult r = runMovingScenario(sim.loop, observer, *sim.rig, sim.rig->clock(), mode,
                                      scenario, {sim.rig->cameras().width(), sim.rig->cameras().height()});
@@ -35,6 +36,17 @@ MovingScenario slowFigureEight(double duration_s) {
     }
   }
   ADD_FAILURE() << "no slow figure-eight";
+  return {};
+}
+
+MovingScenario fastFigureEight(double duration_s) {
+  for (MovingScenario s : movingScenarios()) {
+    if (s.name == "figure-eight 300 mm/s") {
+      s.duration_s = duration_s;
+      return s;
+    }
+  }
+  ADD_FAILURE() << "no fast figure-eight";
   return {};
 }
 
@@ -66,6 +78,32 @@ TEST(MovingTargetPursuit, SlowFigureEightUnder2Point5PxRmsLessThanHalfOfGeometri
   // With the frames taken while moving, geometric mode loses no time here either.
   EXPECT_LE(pursuit.time_lost_s, geometric.time_lost_s);
   EXPECT_LT(pursuit.depth_rms_mm, 10.0);
+}
+
+// Cameras that stamp only their frames' arrival, 50 ms late, the latency learnt by the loop: the
+// frames are measured only at rest, 0.1 to 0.3 s apart, and a command's gaze is seen 0.2 to
+// 0.3 s after its frame. Pursuit's aim ahead along a velocity from such frames did worse than
+// geometric mode's aim at the face as seen: the track was forgotten between frames, the first
+// aims looked ahead by the fixation's cycle, one position after a gap set the velocity at twice
+// the speed, and a velocity from frames that far apart turns over within the lead. Over these
+// 10 s (seed-like head) pursuit scored 79.0 / 85.4 px RMS, worst 381.6, before the lead was
+// checked against the track, and 25.9 / 25.2, worst 88.8, after; geometric 54.8 / 53.8, worst
+// 115.1.
+TEST(MovingTargetPursuit, OnArrivalStampedCamerasTheFastFigureEightIsFollowedNoWorseThanGeometric) {
+  Config config = steppedConfig(100, "geometric");
+  config.sim.profile = "seed-like";
+  config.sim.latency_ms = 50;
+  config.sim.latency_frames = 0;
+  config.sim.stamp_exposure = false;
+  const MovingScenario scenario = fastFigureEight(10);
+  const MovingResult pursuit = run("pursuit", scenario, config);
+  const MovingResult geometric = run("geometric", scenario, config);
+  ASSERT_TRUE(pursuit.acquired) << pursuit.error;
+  ASSERT_TRUE(geometric.acquired) << geometric.error;
+  EXPECT_TRUE(pursuit.error.empty()) << pursuit.error;
+  EXPECT_LE(rms(pursuit), rms(geometric));
+  EXPECT_LE(worst(pursuit), worst(geometric));
+  EXPECT_LE(pursuit.time_lost_s, geometric.time_lost_s);
 }
 
 // Still, a face is fixated as geometric mode fixates it: the reading after convergence is as

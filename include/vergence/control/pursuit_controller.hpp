@@ -2,7 +2,9 @@
 // where the joints were when it was exposed and fed to a constant-velocity Kalman filter, each
 // measurement weighted by its own uncertainty (pixels, and the joints' one-sigma on a frame
 // taken while they moved). The command aims at where the face will be while the gaze it sets
-// is seen (latency, travel, and the loop's cycle: command_rhythm.hpp), split as Hering's law
+// is seen (latency, travel, and the loop's cycle: command_rhythm.hpp), by as much of that lead
+// as the track has borne out (lead_check.hpp: frames far apart, on cameras whose timing is
+// learnt, give a velocity that does not hold over a lead as long), split as Hering's law
 // has it: pan and tilt carry the conjugate part (the head turns to the face), the eyes only the
 // vergence, symmetric about it. A face that does not move is fixated as geometric mode does
 // (the same decisive moves, so the same depth); searching is the shared acquisition's.
@@ -14,6 +16,7 @@
 #include "vergence/control/command_rhythm.hpp"
 #include "vergence/control/controller.hpp"
 #include "vergence/control/geometric_controller.hpp"
+#include "vergence/control/lead_check.hpp"
 #include "vergence/control/target_filter.hpp"
 
 namespace vergence::control {
@@ -85,6 +88,7 @@ class PursuitController final : public Controller {
   };
   std::deque<TrackPoint> recent_;
   CommandRhythm rhythm_;
+  LeadCheck lead_;
   bool pursuing_ = false;
   bool onset_ = false;  // the next pursue() is a pursuit's first
   double last_seen_s_ = 0;
