@@ -17,6 +17,9 @@ TEST(ProcessMemory, HeapInUseFollowsWhatIsHeldAndResidentFollowsTouchedPages) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer replaces malloc: glibc's arenas, which this reads, are unused";
 #endif
+  // Earlier tests in the same process leave freed pages resident in the arenas, which the
+  // blocks below would reuse without the resident size growing: hand them back first.
+  releaseFreeMemory();
   const ProcessMemory before = readProcessMemory();
   ASSERT_GT(before.resident_bytes, 0u);
   // Many blocks below the mmap threshold: they come from the arenas, not from mmap.
