@@ -72,7 +72,12 @@ std::optional<ControlCommand> GeometricController::fixation(const vision::Stereo
   const auto decisiveIf = [&head](bool off) {
     return off && !head.moving ? MovePolicy::Decisive : MovePolicy::HoldIfSmall;
   };
-  command.policy[static_cast<int>(Joint::Pan)] = MovePolicy::HoldIfSmall;
+  // The eyes were aimed for this pan, so a fixation that turns the neck must get it there. aimAt
+  // keeps pan only below its deadband; a reversal of just the deadband, which the planner
+  // swallows under HoldIfSmall, left the eyes aimed for a pan never sent, and the same frame's
+  // fixation came out the same every time (pursuit's still face stood 2.7 px off at 50 cm).
+  command.policy[static_cast<int>(Joint::Pan)] =
+      decisiveIf(angles->pan_deg != seen_from.pan_deg);
   command.policy[static_cast<int>(Joint::Tilt)] =
       decisiveIf(tilt_off);
   command.policy[static_cast<int>(Joint::Left)] =

@@ -5,8 +5,10 @@
 #include <cmath>
 
 #include "control_test_support.hpp"
+#include "vergence/control/aim.hpp"
 #include "vergence/control/controller.hpp"
 #include "vergence/control/geometric_controller.hpp"
+#include "vergence/control/joint_angles.hpp"
 #include "vergence/control/move_planner.hpp"
 #include "vergence/geometry/joint_mapping.hpp"
 
@@ -119,6 +121,48 @@ TEST(GeometricController, EyesOffTargetMoveDecisivelyNeckChangesBelowDeadbandAre
   // The neck change is tiny: it is kept, and the eyes alone fixate.
   EXPECT_DOUBLE_EQ(command->angles.pan_deg, a.pan_deg);
   expectCentred(c, command->angles, p);
+}
+
+// A fixation that turns the neck gets it there: the eyes are aimed for the new pan. A reversal
+// of just the pan's deadband is what the planner swallows under HoldIfSmall; sent decisively it
+// overshoots and returns. On a frame taken while moving the neck is on its way: no overshoot.
+TEST(GeometricController, ANeckTurnTheEyesWereAimedForIsNotSwallowed) {
+  const ControlContext c = defaultContext();
+  const JointConfig& pan = c.servos.joint(Joint::Pan);
+  // Pan on a whole pulse; the face where a fixation turns it back by just its deadband (the
+  // neck came from below): not below the deadband, so aimAt turns it, and a reversal no
+  // larger, which a horn resting on its lower side does not follow.
+  const int from_qus = pan.neutral_qus + 80;
+  const int to_qus = from_qus - static_cast<int>(std::lround(pan.deadband_qus));
+  ASSERT_EQ(from_qus - to_qus, pan.deadband_qus);  // a whole deadband, as configured
+  const geometry::HeadAngles start{c.angleOf(Joint::Pan, from_qus), 0, 3, 3};
+  const cv::Vec3d p = pointAhead(c, c.angleOf(Joint::Pan, to_qus), start.tilt_deg, 600);
+  GeometricController controller(c);
+  const auto command = controller.update(observe(c, start, p), {start, 0, std::nullopt});
+  ASSERT_TRUE(command);
+  ASSERT_NE(command->angles.pan_deg, start.pan_deg);
+  EXPECT_EQ(command->policy[static_cast<int>(Joint::Pan)], MovePolicy::Decisive);
+  rig::JointPositions current{};
+  for (Joint joint : kAllJoints) {
+    current[static_cast<int>(joint)] = c.clampedPositionOf(joint, jointAngle(start, joint));
+  }
+  const Approach from_below{1, 1, 1, 1};
+  const MovePlan plan = planMove(c, current, *command, from_below);
+  const int i = static_cast<int>(Joint::Pan);
+  EXPECT_TRUE(plan.moved[i]);
+  ASSERT_TRUE(plan.then);
+  EXPECT_EQ((*plan.then)[i], c.clampedPositionOf(Joint::Pan, command->angles.pan_deg));
+  // Under HoldIfSmall the same plan leaves the neck where it was and the eyes aimed for a pan
+  // never sent: the old fixation's trap.
+  ControlCommand held = *command;
+  held.policy[i] = MovePolicy::HoldIfSmall;
+  EXPECT_FALSE(planMove(c, current, held, from_below).moved[i]);
+  // Mid-move, the same view is not a reason to overshoot.
+  HeadState moving{start, 0, std::nullopt};
+  moving.moving = true;
+  const auto on_the_way = controller.update(observe(c, start, p), moving);
+  ASSERT_TRUE(on_the_way);
+  EXPECT_EQ(on_the_way->policy[i], MovePolicy::HoldIfSmall);
 }
 
 }  // namespace

@@ -72,9 +72,9 @@ TEST(PursuitController, AStillFaceIsFixatedAsGeometricModeDoes) {
   ASSERT_TRUE(command && expected);
   EXPECT_FALSE(pursuit.pursuing());
   EXPECT_TRUE(command->fixation);
-  for (int joint = 1; joint < 4; ++joint) EXPECT_EQ(command->policy[joint], expected->policy[joint]);
-  // The one difference: a neck the fixation turns must get there (a reversal of just its
-  // deadband is swallowed under geometric's HoldIfSmall, and the eyes were given nothing).
+  EXPECT_EQ(command->policy, expected->policy);
+  // A neck the fixation turns must get there (a reversal of just its deadband would be
+  // swallowed under HoldIfSmall, with the eyes aimed for it): in both modes.
   ASSERT_NE(command->angles.pan_deg, start.pan_deg);
   EXPECT_EQ(command->policy[static_cast<int>(Joint::Pan)], MovePolicy::Decisive);
   EXPECT_DOUBLE_EQ(command->angles.pan_deg, expected->angles.pan_deg);
