@@ -1,5 +1,5 @@
 // Depth and fixation point, two ways: the seed's Algorithm 4 from the vergence angles, and the
-// closest approach of the two eye rays through the detected face pixels.
+// meeting of the two eye rays through the detected face pixels.
 #pragma once
 
 #include <optional>
@@ -16,13 +16,15 @@ namespace vergence::geometry {
 std::optional<double> seedDepthFromVergence(double baseline_mm, double left_deg, double right_deg);
 
 struct Triangulation {
-  cv::Vec3d point_mm;    // midpoint of the closest approach, base frame
+  cv::Vec3d point_mm;    // where the rays cross in the head's horizontal plane, midway between
+                         // their heights there; base frame
   double depth_mm;       // contract's depth: z in the head frame
-  double ray_gap_mm;     // distance between the rays at closest approach
+  double ray_gap_mm;     // how far apart the rays pass there (a vertical disparity)
 };
 
-// Closest approach of two rays in the base frame; nullopt when (nearly) parallel or when the
-// meeting point lies behind either eye.
+// Where two eye rays meet, judged in the head's horizontal plane (the eyes turn about its
+// vertical axis, so a vertical disparity no joint removes does not move the depth); nullopt
+// when they are (nearly) parallel there or meet behind either eye.
 std::optional<Triangulation> triangulateRays(const HeadKinematics& head, const HeadAngles& angles,
                                              const cv::Vec3d& left_ray_camera,
                                              const cv::Vec3d& right_ray_camera);
