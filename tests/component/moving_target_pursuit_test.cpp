@@ -28,26 +28,23 @@ MovingResult run(const std::string& mode, const MovingScenario& scenario,
   return r;
 }
 
-MovingScenario slowFigureEight(double duration_s) {
+// One of the protocol's scenarios by name, cut to `duration_s`.
+MovingScenario scenarioNamed(const std::string& name, double duration_s) {
   for (MovingScenario s : movingScenarios()) {
-    if (s.name == "figure-eight 100 mm/s") {
+    if (s.name == name) {
       s.duration_s = duration_s;
       return s;
     }
   }
-  ADD_FAILURE() << "no slow figure-eight";
+  ADD_FAILURE() << "no scenario named " << name;
   return {};
 }
 
+MovingScenario slowFigureEight(double duration_s) {
+  return scenarioNamed("figure-eight 100 mm/s", duration_s);
+}
 MovingScenario fastFigureEight(double duration_s) {
-  for (MovingScenario s : movingScenarios()) {
-    if (s.name == "figure-eight 300 mm/s") {
-      s.duration_s = duration_s;
-      return s;
-    }
-  }
-  ADD_FAILURE() << "no fast figure-eight";
-  return {};
+  return scenarioNamed("figure-eight 300 mm/s", duration_s);
 }
 
 double worst(const MovingResult& r) { return std::max(r.worst_px[0], r.worst_px[1]); }
