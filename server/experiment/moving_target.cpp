@@ -145,6 +145,10 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
   if (out.duration_s > 0) {
     out.commands_per_s =
         static_cast<double>(totalMoves(last) - totalMoves(before)) / out.duration_s;
+    for (std::size_t j = 0; j < 4; ++j) {
+      out.joint_commands_per_s[j] =
+          static_cast<double>(last.servos[j].moves - before.servos[j].moves) / out.duration_s;
+    }
   }
   // Of the frames the cameras delivered (`frame` counts only the measured ones).
   const double frames = static_cast<double>(last.frames_received - before.frames_received);
@@ -215,6 +219,9 @@ nlohmann::json movingJson(const std::vector<MovingResult>& results) {
                     {"time_lost_s", r.time_lost_s},
                     {"off_target_px", kOffTargetPx},
                     {"commands_per_s", r.commands_per_s},
+                    {"joint_commands_per_s",
+                     {{"pan", r.joint_commands_per_s[0]}, {"tilt", r.joint_commands_per_s[1]},
+                      {"left", r.joint_commands_per_s[2]}, {"right", r.joint_commands_per_s[3]}}},
                     {"frames_used", r.frames_used},
                     {"frames_moving", r.frames_moving}});
   }

@@ -75,6 +75,12 @@ TEST(MovingTargetPursuit, SlowFigureEightUnder2Point5PxRmsLessThanHalfOfGeometri
   // With the frames taken while moving, geometric mode loses no time here either.
   EXPECT_LE(pursuit.time_lost_s, geometric.time_lost_s);
   EXPECT_LT(pursuit.depth_rms_mm, 10.0);
+  // The commands per joint add up to the total, and Hering's split shows in them: the neck
+  // carries the figure-eight (at one depth), the eyes hardly move (measured: pan 27 and tilt
+  // 27 a second, each eye 0.1).
+  const auto& joints = pursuit.joint_commands_per_s;
+  EXPECT_NEAR(joints[0] + joints[1] + joints[2] + joints[3], pursuit.commands_per_s, 1e-9);
+  EXPECT_LT(joints[2] + joints[3], 0.1 * (joints[0] + joints[1]));
 }
 
 // Cameras that stamp only their frames' arrival, 50 ms late, the latency learnt by the loop: the

@@ -48,6 +48,7 @@ struct MovingResult {
   int depth_frames = 0;
   double time_lost_s = 0;     // either eye off the target (kOffTargetPx) or out of view
   double commands_per_s = 0;  // servo commands, all joints
+  std::array<double, 4> joint_commands_per_s{};  // the same per joint: pan, tilt, left, right
   double frames_used = 0;     // share of the frames received that were measured
   double frames_moving = 0;   // of the frames received, the share measured while moving
 };
