@@ -73,6 +73,59 @@ TEST(CalibrationOnTheSimulatedHead, ThreeKnownDistancesCutTheDepthErrorTenfold) 
   std::filesystem::remove(config.calibration.file);
 }
 
+// The contract's other form of a sample: `point_mm`, a face placed off the axis (the operator
+// knows where it stands, not only how far). Most of the samples off to a side and up or down,
+// one straight ahead: the fit then has the neck's offsets and the tilt's scale to find as well.
+// Measured (seed 5): 0.13 mm at 300 mm and 1.25 mm at 1200 mm straight ahead (19.3 mm there
+// before), and the off-axis point 7.5 mm off where it was 12.7, most of it vertical: the face
+// point the head follows is held by an anchor patch, which after the face was placed at other
+// distances lies some millimetres off the face's centre (9 mm below it at 40 cm on the ideal
+// head, after 75 cm), so the samples' known points are not quite the points fixated.
+TEST(CalibrationOnTheSimulatedHead, KnownPointsOffTheAxisCalibrateTheDepthAndThePoint) {
+  const Config config = seedLikeConfig(5);
+  loop::testing::SimLoop sim(config);
+  CalibrationService service(config, sim.loop, *sim.rig, hub);
+  const cv::Vec3d off_axis{120, -60, 750};
+  const auto pointErrorAt = [&](const cv::Vec3d& point) {
+    const experiment::FixationResult r = experiment::fixateOn(sim.loop, *sim.rig, point, 400, 6);
+    EXPECT_TRUE(r.converged) << point;
+    const auto seen = sim.loop.status().fixation_mm;
+    EXPECT_TRUE(seen.has_value());
+    if (seen) {
+      const cv::Vec3d off = *seen - point;
+      std::printf("at (%.0f, %.0f, %.0f): off by (%.2f, %.2f, %.2f) mm\n", point[0], point[1],
+                  point[2], off[0], off[1], off[2]);
+    }
+    return seen ? cv::norm(*seen - point) : 1e9;
+  };
+  const double before_far = std::abs(depthErrorAt(sim, 1200));
+  const double before_off = pointErrorAt(off_axis);
+  std::printf("uncalibrated: %.1f mm at 1200 mm, %.1f mm off the axis\n", before_far, before_off);
+  EXPECT_GT(before_far, 10.0);  // the head really is off
+
+  for (const cv::Vec3d& point : {cv::Vec3d{0, 0, 250}, cv::Vec3d{-150, 40, 450},
+                                 cv::Vec3d{160, -50, 650}, cv::Vec3d{-120, -70, 1000}}) {
+    sim.rig->placeTarget(point);
+    const CalibrationSample s = service.addSample(point, false);
+    EXPECT_FALSE(s.straight_ahead);
+  }
+  const nlohmann::json fit = service.solve();
+  std::printf("fit: %s\n", fit["parameters"].dump().c_str());
+  for (const auto& r : fit["residuals"]) EXPECT_LT(std::abs(r["depth_mm"].get<double>()), 10.0);
+
+  const double after_near = std::abs(depthErrorAt(sim, 300));
+  const double after_far = std::abs(depthErrorAt(sim, 1200));
+  const double after_off = pointErrorAt(off_axis);
+  std::printf("calibrated: %.2f mm at 300, %.2f at 1200 mm, %.2f mm off the axis\n", after_near,
+              after_far, after_off);
+  EXPECT_LT(after_far, 0.2 * before_far);
+  EXPECT_LT(after_near, 0.005 * 300);
+  EXPECT_LT(after_far, 0.005 * 1200);
+  EXPECT_LT(after_off, 0.8 * before_off);
+  EXPECT_LT(after_off, 0.015 * cv::norm(off_axis));
+  std::filesystem::remove(config.calibration.file);
+}
+
 TEST(CalibrationOnTheSimulatedHead, AHeadThatNeverHoldsStillLongEnoughGivesItsLongestStillRun) {
   // More frames asked for than the timeout leaves: the sample is the still run it got (the
   // fixation's first frames are not still), not a 504.
