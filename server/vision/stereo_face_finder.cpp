@@ -2,7 +2,6 @@
 #include "vergence/vision/stereo_face_finder.hpp"
 
 #include <chrono>
-#include <future>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -44,12 +43,19 @@ EyeSearch StereoFaceFinder::searchEye(int eye, const rig::Frame& frame) {
 
 StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
-  // The right eye on a second thread while this one does the left: each tracker owns its
+  // The right eye on the helper thread while this one does the left: each tracker owns its
   // own cascade, so nothing is shared between them. A failure on either side reaches the
-  // caller only after both tasks have finished (the future waits in its destructor).
-  auto right = std::async(std::launch::async, [&] { return searchEye(1, frame.right); });
-  const EyeSearch left_search = searchEye(0, frame.left);
-  const EyeSearch right_search = right.get();
+  // caller only after both searches have finished: the right one uses the frame and gray_.
+  EyeSearch right_search;
+  helper_->start([&] { right_search = searchEye(1, frame.right); });
+  EyeSearch left_search;
+  try {
+    left_search = searchEye(0, frame.left);
+  } catch (...) {
+    helper_->waitQuietly();
+    throw;
+  }
+  helper_->wait();
   const std::array<const EyeSearch*, 2> searches{&left_search, &right_search};
 
   const StereoChoice choice = chooseStereoFaces(

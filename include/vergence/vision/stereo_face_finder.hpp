@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 
 #include "vergence/config/config.hpp"
+#include "vergence/rig/helper_thread.hpp"
 #include "vergence/rig/stereo_camera.hpp"
 #include "vergence/rig/thread_guard.hpp"
 #include "vergence/vision/face_tracker.hpp"
@@ -63,7 +64,8 @@ class StereoFaceFinder {
   std::array<FaceTracker, 2> trackers_;
   std::array<cv::Mat, 2> gray_;
   std::optional<Anchor> anchor_;
-  // Shared so that the finder stays movable (it is replaced when the detector changes).
+  // Held by pointer so that the finder stays movable (it is replaced when the detector changes).
+  std::unique_ptr<rig::HelperThread> helper_ = std::make_unique<rig::HelperThread>();
   std::shared_ptr<rig::FailureLog> failures_ = std::make_shared<rig::FailureLog>("face search");
 };
 
