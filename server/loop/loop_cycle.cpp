@@ -469,6 +469,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     return;
   }
   const vision::StereoFaces faces = finder_.find(frame);
+  if (faces.pair_refused) ++pairs_refused_;
   if (at_rest && still_check_ && !stillConfirmed(frame, exposure, faces)) {
     ++skipped_;
     ++still_checks_;
@@ -506,6 +507,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   {
     std::lock_guard lock(status_mutex_);
     status_.match_score = faces.match_score;
+    status_.pair_likeness = faces.pair_likeness;
   }
   publish(frame, exposure, true, !at_rest);
 }
@@ -607,6 +609,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.frames_processed = processed_;
   s.frames_moving = moving_;
   s.frames_received = received_;
+  s.pairs_refused = pairs_refused_;
   s.fixations = fixations_;
   s.last_command = last_command_;
   s.last_command_s = last_command_s_;
@@ -629,6 +632,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   {
     std::lock_guard lock(status_mutex_);
     s.match_score = status_.match_score;
+    s.pair_likeness = status_.pair_likeness;
     status_ = std::move(s);
   }
   if (sink_) sink_->publish(frame, annotations);

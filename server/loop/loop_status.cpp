@@ -119,6 +119,8 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"last_command", s.last_command},
       {"last_command_s", s.last_command_s},
       {"match_score", orNull(s.match_score)},
+      {"pair_likeness", orNull(s.pair_likeness)},
+      {"pairs_refused", s.pairs_refused},
       {"cameras",
        {{"left", left_camera},
         {"right", right_camera},

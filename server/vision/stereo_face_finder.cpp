@@ -80,6 +80,7 @@ StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
       faces.eyes[1]->centre = faces.eyes[0]->centre + match->offset;
       faces.match_score = match->score;
     }
+    refuseDifferentFaces(faces);
   }
   for (int eye = 0; eye < 2; ++eye) {
     trackers_[eye].accept(faces.eyes[eye] ? std::optional<cv::Rect2d>(faces.eyes[eye]->box)
@@ -88,6 +89,23 @@ StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
   faces.detect_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return faces;
+}
+
+// The boxes agree in height and size, which two people side by side can as well as one face
+// seen twice; their pictures do not. A pair whose face point was not found in the right image
+// and whose boxes do not look alike either keeps the left eye's face (the point followed) and
+// the right eye reports none: no depth is read from the two, and the right tracker lets go and
+// searches again. Both tests, because either alone fails on one face now and then: the point's
+// search leaves the image near its edge, and the boxes' pictures of one face seen 35 degrees
+// off one eye's axis came down to 0.62 in the simulated depth protocol.
+void StereoFaceFinder::refuseDifferentFaces(StereoFaces& faces) {
+  faces.pair_likeness =
+      faceBoxLikeness(gray_[0], faces.eyes[0]->box, gray_[1], faces.eyes[1]->box);
+  if (faces.match_score) return;
+  if (faces.pair_likeness && *faces.pair_likeness < kMinPairLikeness) {
+    faces.eyes[1].reset();
+    faces.pair_refused = true;
+  }
 }
 
 void StereoFaceFinder::holdLeftPoint(FaceMeasurement& left) {

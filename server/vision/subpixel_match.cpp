@@ -2,6 +2,7 @@
 #include "vergence/vision/subpixel_match.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -52,6 +53,38 @@ std::optional<PatchMatch> matchFacePatch(const cv::Mat& left_gray, const cv::Rec
   const cv::Point2d matched_tl =
       cv::Point2d(search_rect.tl()) + cv::Point2d(at.x + dx, at.y + dy);
   return PatchMatch{matched_tl - cv::Point2d(tmpl_rect.tl()), peak};
+}
+
+std::optional<double> faceBoxLikeness(const cv::Mat& left_gray, const cv::Rect2d& left_box,
+                                      const cv::Mat& right_gray, const cv::Rect2d& right_box,
+                                      const PatchMatchParams& params) {
+  // Small enough that the eyes' different views of one face (a few degrees apart, a different
+  // scale step of the detector) resample to the same picture, large enough to keep the eyes,
+  // nose and mouth apart.
+  constexpr int kSide = 24;
+  std::array<cv::Mat, 2> patches;
+  const std::array<const cv::Mat*, 2> images{&left_gray, &right_gray};
+  const std::array<const cv::Rect2d*, 2> boxes{&left_box, &right_box};
+  for (int eye = 0; eye < 2; ++eye) {
+    const cv::Rect2d& box = *boxes[eye];
+    const double w = box.width * params.patch_fraction, h = box.height * params.patch_fraction;
+    const cv::Rect part(static_cast<int>(std::lround(box.x + (box.width - w) / 2)),
+                        static_cast<int>(std::lround(box.y + (box.height - h) / 2)),
+                        std::max(1, static_cast<int>(std::lround(w))),
+                        std::max(1, static_cast<int>(std::lround(h))));
+    const cv::Rect image(0, 0, images[eye]->cols, images[eye]->rows);
+    if ((part & image) != part) return std::nullopt;
+    cv::resize((*images[eye])(part), patches[eye], {kSide, kSide}, 0, 0, cv::INTER_AREA);
+  }
+  // The two boxes sit a few pixels differently on the face (the detector's scale steps and
+  // jitter): the left's middle is looked for within a few resampled pixels of the right's.
+  constexpr int kShift = 3;
+  const cv::Mat middle = patches[0](cv::Rect(kShift, kShift, kSide - 2 * kShift, kSide - 2 * kShift));
+  cv::Mat response;
+  cv::matchTemplate(patches[1], middle, response, cv::TM_CCOEFF_NORMED);
+  double peak = 0;
+  cv::minMaxLoc(response, nullptr, &peak);
+  return peak;
 }
 
 }  // namespace vergence::vision

@@ -69,5 +69,21 @@ TEST(SubpixelMatch, SearchLeavingTheImageIsRefused) {
   EXPECT_FALSE(matchFacePatch(left, {243, 172, 100, 100}, left, {5, 220}));
 }
 
+// The same face at another place and 8 % larger (the other eye's view and detector scale step)
+// looks alike; noise does not; a box over the image's edge has no figure.
+TEST(FaceBoxLikeness, OneFaceTwiceLooksAlikeAndNoiseDoesNot) {
+  const cv::Mat left = frameWithHead({200, 120});
+  const cv::Mat right = frameWithHead({150, 118}, 1.08);
+  const auto alike = faceBoxLikeness(left, {243, 172, 100, 100}, right, {196, 174, 108, 108});
+  ASSERT_TRUE(alike);
+  EXPECT_GT(*alike, 0.8);
+  cv::Mat noise(480, 640, CV_8UC1);
+  cv::randu(noise, 0, 255);
+  const auto unlike = faceBoxLikeness(left, {243, 172, 100, 100}, noise, {196, 174, 108, 108});
+  ASSERT_TRUE(unlike);
+  EXPECT_LT(*unlike, 0.5);
+  EXPECT_FALSE(faceBoxLikeness(left, {243, 172, 100, 100}, right, {590, 174, 108, 108}));
+}
+
 }  // namespace
 }  // namespace vergence::vision

@@ -12,9 +12,9 @@
 namespace vergence::vision {
 namespace {
 
-// The photo placed in a 640x480 colour frame, as a camera would see it.
-rig::Frame frameWithFaceAt(cv::Point at, double time_s) {
-  const cv::Mat photo = cv::imread(std::string(VERGENCE_TEST_DATA_DIR) + "/astronaut-head.png");
+// A photo placed in a 640x480 colour frame, as a camera would see it.
+rig::Frame frameWithFaceAt(cv::Point at, double time_s, const char* photo_file = "astronaut-head.png") {
+  const cv::Mat photo = cv::imread(std::string(VERGENCE_TEST_DATA_DIR) + "/" + photo_file);
   EXPECT_FALSE(photo.empty());
   rig::Frame frame;
   frame.image = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));
@@ -37,9 +37,36 @@ TEST(StereoFaceFinder, FindsTheFaceInBothEyesFrameAfterFrame) {
     EXPECT_NEAR(faces.eyes[1]->box.x, 303, 4);
     // The right centre is the left's face point found in the right image: 40 px to the left.
     EXPECT_NEAR(faces.eyes[0]->centre.x - faces.eyes[1]->centre.x, 40, 0.5);
+    EXPECT_FALSE(faces.pair_refused);
   }
   EXPECT_TRUE(finder.tracking(0));
   EXPECT_TRUE(finder.tracking(1));
+}
+
+// Two people side by side, each seen by one eye only, at the same height and size: the boxes
+// pair, the faces do not. The left eye keeps its face; no depth is read from the two.
+TEST(StereoFaceFinder, TwoDifferentFacesAtTheSameHeightAndSizeAreNotAPair) {
+  StereoFaceFinder finder(DetectorConfig{}, 5);
+  for (int i = 0; i < 10; ++i) {
+    const rig::StereoFrame frame{frameWithFaceAt({260, 150}, i / 30.0),
+                                 frameWithFaceAt({260, 150}, i / 30.0, "megamind-head.png")};
+    const StereoFaces faces = finder.find(frame);
+    ASSERT_EQ(faces.candidates[0], 1u) << "frame " << i;
+    ASSERT_EQ(faces.candidates[1], 1u) << "frame " << i;  // the other face is found...
+    ASSERT_TRUE(faces.eyes[0]);
+    EXPECT_NEAR(faces.eyes[0]->box.x, 303, 4);
+    EXPECT_FALSE(faces.eyes[1]) << "frame " << i;          // ...and not taken for this one
+    EXPECT_TRUE(faces.pair_refused);
+    ASSERT_TRUE(faces.pair_likeness);
+    EXPECT_LT(*faces.pair_likeness, 0.6);
+    EXPECT_FALSE(faces.match_score);
+  }
+  // The same face in the right eye then pairs at once.
+  const StereoFaces faces = finder.find(stereoFrame(1.0));
+  EXPECT_TRUE(faces.both());
+  EXPECT_FALSE(faces.pair_refused);
+  ASSERT_TRUE(faces.pair_likeness);
+  EXPECT_GT(*faces.pair_likeness, 0.9);
 }
 
 TEST(StereoFaceFinder, ManyFramesLeaveTheHeapWhereItWas) {

@@ -140,6 +140,7 @@ class LoopCycle {
   std::uint64_t received_ = 0;
   std::uint64_t skipped_ = 0;
   std::uint64_t processed_ = 0;
+  std::uint64_t pairs_refused_ = 0;  // two eyes' detections that were two different faces
   std::uint64_t moving_ = 0;    // of those, taken while the horns moved
   std::uint64_t fixations_ = 0;
   std::array<JointStatus, 4> joints_{};

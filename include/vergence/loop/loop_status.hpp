@@ -90,6 +90,8 @@ struct LoopStatus {
   std::string last_command;          // fixate | step | ray search | sweep | jog | look | recenter
   double last_command_s = 0;         // when targets were last sent (rig clock)
   std::optional<double> match_score; // stereo patch correlation when disparity was refined
+  std::optional<double> pair_likeness;  // how alike the paired boxes look (vision::faceBoxLikeness)
+  std::uint64_t pairs_refused = 0;      // pairs that looked like two different faces
   rig::StereoCameraStatus cameras;
   std::array<LatencyLearningStatus, 2> latency_learning{};  // left, right
   rig::ServoControllerStatus servo_controller;  // read live, even while the loop is stuck

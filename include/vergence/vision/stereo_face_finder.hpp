@@ -32,6 +32,8 @@ struct FaceMeasurement {
 struct StereoFaces {
   std::array<std::optional<FaceMeasurement>, 2> eyes;  // left, right
   std::optional<double> match_score;                   // set when the centres were refined
+  std::optional<double> pair_likeness;                 // the two boxes' pictures, when paired
+  bool pair_refused = false;                           // paired by the boxes, not by the faces
   std::array<std::size_t, 2> candidates{};             // faces each eye's detector returned
   double detect_ms = 0;                                // both eyes, wall time
   bool both() const { return eyes[0] && eyes[1]; }
@@ -58,6 +60,10 @@ class StereoFaceFinder {
     cv::Mat gray;
     cv::Rect2d box;
   };
+  // Below it, and with no match for the face point, two detections are two different faces
+  // (faceBoxLikeness's figures).
+  static constexpr double kMinPairLikeness = 0.6;
+  void refuseDifferentFaces(StereoFaces& faces);
   void holdLeftPoint(FaceMeasurement& left);
   EyeSearch searchEye(int eye, const rig::Frame& frame);
 

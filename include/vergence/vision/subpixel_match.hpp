@@ -41,4 +41,14 @@ std::optional<PatchMatch> matchFacePatch(const cv::Mat& left_gray, const cv::Rec
 // Vertex of the parabola through (-1, a), (0, b), (1, c): the sub-sample peak offset in [-0.5, 0.5].
 double parabolicPeakOffset(double a, double b, double c);
 
+// How alike two detections look: the centre parts of the two boxes, each resampled to the same
+// small square, correlated (normalised, -1..1, the best of a few pixels' shift). It tells two
+// eyes' detections of one face from two different faces that happen to stand at the same
+// height and size, which the boxes alone cannot: in the simulated depth protocol one face's
+// pairs measured 0.62-1.0 (0.90 and more where the face point's own match failed), the test's
+// two different faces 0.34-0.40. nullopt when a box leaves its image.
+std::optional<double> faceBoxLikeness(const cv::Mat& left_gray, const cv::Rect2d& left_box,
+                                      const cv::Mat& right_gray, const cv::Rect2d& right_box,
+                                      const PatchMatchParams& params = {});
+
 }  // namespace vergence::vision
