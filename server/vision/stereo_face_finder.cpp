@@ -96,8 +96,8 @@ StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
 // and whose boxes do not look alike either keeps the left eye's face (the point followed) and
 // the right eye reports none: no depth is read from the two, and the right tracker lets go and
 // searches again. Both tests, because either alone fails on one face now and then: the point's
-// search leaves the image near its edge, and the boxes' pictures of one face seen 35 degrees
-// off one eye's axis came down to 0.62 in the simulated depth protocol.
+// search leaves the image near its edge, and the boxes' pictures of one face came down to 0.62
+// in the simulated depth protocol (where the point's match failed, to 0.90 only).
 void StereoFaceFinder::refuseDifferentFaces(StereoFaces& faces) {
   faces.pair_likeness =
       faceBoxLikeness(gray_[0], faces.eyes[0]->box, gray_[1], faces.eyes[1]->box);
