@@ -12,6 +12,10 @@ foreach(tier unit component api)
     add_executable(${tier}_tests ${tier_sources})
     target_link_libraries(${tier}_tests PRIVATE vergence_core ${OpenCV_LIBS} GTest::gtest_main GTest::gmock)
     target_include_directories(${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    # Line tables only in the optimised tests (file and line in a backtrace, no local variables):
+    # a test file then compiles in about 70 % of the time (8.1 -> 6.0 s, 13.0 -> 9.3 s measured),
+    # and the tests are a third of the files `make test` compiles.
+    target_compile_options(${tier}_tests PRIVATE $<$<CONFIG:RelWithDebInfo>:-g1>)
     gtest_discover_tests(${tier}_tests
       PROPERTIES LABELS ${tier}
       DISCOVERY_TIMEOUT 60)
