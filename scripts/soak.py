@@ -197,12 +197,14 @@ def poller(port, tally, stop):
 
 
 def proc_sample(pid):
-    """(VmRSS in MB, open file descriptors, threads) of the server process."""
+    """(VmRSS in MB, open file descriptors, threads, (RssAnon, RssFile) in MB) of the server
+    process: anonymous pages are the heaps, stacks and buffers; file pages are the program's and
+    libraries' code and data, touched for the first time when a path first runs."""
     with open(f"/proc/{pid}/status") as status:
         fields = dict(line.split(":", 1) for line in status if ":" in line)
-    rss_mb = int(fields["VmRSS"].split()[0]) / 1024.0
+    kb = lambda name: int(fields[name].split()[0]) / 1024.0 if name in fields else None
     threads = int(fields["Threads"])
-    return rss_mb, len(os.listdir(f"/proc/{pid}/fd")), threads
+    return kb("VmRSS"), len(os.listdir(f"/proc/{pid}/fd")), threads, (kb("RssAnon"), kb("RssFile"))
 
 
 def heap_sample(port):
@@ -286,7 +288,7 @@ def main():
 
 def soak(pid, port, args, csv_path):
     time.sleep(1.0)  # start-up's own descriptors (camera threads, the pool) are open by now
-    _, start_fds, _ = proc_sample(pid)
+    _, start_fds, _, _ = proc_sample(pid)
     tally, stop = Tally(), threading.Event()
     master = random.Random(args.seed)
     threads = [threading.Thread(target=poller, args=(port, tally, stop))]
@@ -300,15 +302,16 @@ def soak(pid, port, args, csv_path):
 
     rows = []
     header = ("t_s", "rss_mb", "fds", "threads", "streams_open", "events_open", "stream_sessions",
-              "event_sessions", "polls", "failures", "heap_mb", "heap_free_mb")
+              "event_sessions", "polls", "failures", "heap_mb", "heap_free_mb", "anon_mb", "file_mb")
 
     def sample(phase):
-        rss_mb, fds, nthreads = proc_sample(pid)
+        rss_mb, fds, nthreads, (anon_mb, file_mb) = proc_sample(pid)
         heap_mb, heap_free_mb = heap_sample(port)
         with tally.lock:
             row = (round(time.monotonic() - t0, 1), round(rss_mb, 2), fds, nthreads, tally.open_streams,
                    tally.open_events, tally.counts["stream_sessions"], tally.counts["event_sessions"],
-                   tally.counts["polls"], tally.counts["failures"], heap_mb, heap_free_mb)
+                   tally.counts["polls"], tally.counts["failures"], heap_mb, heap_free_mb,
+                   round(anon_mb, 2), round(file_mb, 2))
         rows.append((phase,) + row)
         print(("%-7s" + " %8s" * len(row)) % ((phase,) + row), flush=True)
 
