@@ -300,7 +300,10 @@ function applyStatus(s) {
 
 // One camera's latency and where its timestamps come from, e.g. "100 ms arrival".
 function cameraTiming(camera) {
-  const latency = camera.latency_ms == null ? '? ms' : `${fmt(camera.latency_ms, 0)} ms`;
+  // A source that stamps the exposure itself (the simulated rig by default) needs no latency:
+  // "exact", not a "?" that reads as something missing.
+  const exact = camera.latency_ms == null && camera.timing_uncertainty_ms === 0;
+  const latency = exact ? 'exact' : camera.latency_ms == null ? '? ms' : `${fmt(camera.latency_ms, 0)} ms`;
   return `${latency} ${String(camera.timestamp_source).replace('_', ' ')}`;
 }
 

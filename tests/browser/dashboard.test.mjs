@@ -178,6 +178,8 @@ async function main() {
       return /^\d+$/.test(text) ? Number(text) : null;
     }, 300);
     assert.ok(depth > 100 && depth < 5000, `depth ${depth} mm is plausible`);
+    // The simulated cameras stamp their exposure: the timing says so rather than "? ms".
+    assert.match(await page.textContent('#sys-timing'), /^exact simulated \/ exact simulated$/);
     await page.waitForFunction(() => document.querySelectorAll('#modes button').length >= 3);
 
     // The mode switch changes the server's mode.
