@@ -122,6 +122,11 @@ void LatencyLearner::released(int eye) {
   if (auto c = votes_[eye].consensus()) update_[eye] = c->latency_s;
 }
 
+std::optional<double> EyeLatencyLearning::spreadS() const {
+  if (!applied_s || !consensus) return std::nullopt;
+  return std::max(0.0, *applied_s - consensus->low_s);
+}
+
 EyeLatencyLearning LatencyLearner::learning(int eye) const {
   return {votes_[eye].size(), votes_[eye].consensus(), applied_[eye]};
 }

@@ -364,35 +364,58 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
                frame.right.timestamp_s - frame.right.timing_uncertainty_s);
 }
 
+// When each eye's frame was exposed. A camera whose latency this loop learnt subtracted the top
+// of what its moves allow (too long is the safe side when asking whether the horns had
+// arrived); the exposure may be as late as the bottom of it, so the window spans both. Its
+// centre is the best guess: placed at the top, a frame from after a step was seen as before
+// it (a learnt 194 ms against 150 ms).
+std::array<rig::ExposureEstimate, 2> LoopCycle::exposureWindows(const rig::StereoFrame& frame) const {
+  std::array<rig::ExposureEstimate, 2> window{
+      {{frame.left.timestamp_s, frame.left.timing_uncertainty_s},
+       {frame.right.timestamp_s, frame.right.timing_uncertainty_s}}};
+  for (int eye = 0; eye < 2; ++eye) {
+    if (!latency_ours_[eye]) continue;
+    const std::optional<double> spread = latency_.learning(eye).spreadS();
+    if (!spread) continue;
+    window[eye].timestamp_s += 0.5 * *spread;
+    window[eye].uncertainty_s += 0.5 * *spread;
+  }
+  return window;
+}
+
 // Where the head looked from when the frame was exposed: the settle model's prediction, with
 // the timing's and the model's uncertainty (frame_timing.hpp). A frame exposed before the last
 // command (a camera's latency) is placed where the head rested then.
 ExposurePose LoopCycle::poseAt(const rig::StereoFrame& frame) const {
-  const FrameMotion motion = frameMotion(
-      settle_, exposureOf(frame.left.timestamp_s, frame.left.timing_uncertainty_s,
-                          frame.right.timestamp_s, frame.right.timing_uncertainty_s));
+  const auto window = exposureWindows(frame);
+  const FrameMotion motion =
+      frameMotion(settle_, exposureOf(window[0].timestamp_s, window[0].uncertainty_s,
+                                      window[1].timestamp_s, window[1].uncertainty_s));
   return exposurePose(context_, motion);
 }
 
 // A frame taken while the horns moved is measured and controlled from only when its pose is
-// certain: its camera stamps the exposure itself (arrival stamps do not, even with a latency
-// told: such a head at 150 ms failed to converge) and its latency is not in doubt (a learnt
-// 194 ms against a true 150 ms placed frames from after a move before it, and the head failed
-// to converge in 30 s), the
-// pulses are the loop's own (no read-back under way, no second half of a decisive move to
-// send first), and every joint is placed to within a fraction of the convergence tolerance,
-// so that the pose's error cannot turn into a move of its own. Everything else waits for rest.
+// certain: each camera's exposure is known to within a few milliseconds (its own stamp, the
+// simulator's or the driver's, with a latency nobody doubts) or within a window this loop
+// measured (the latency learnt from its moves, exposureWindows). Arrival stamps with a latency
+// only told are not: such a head at 150 ms failed to converge. The pulses must be the loop's
+// own (no read-back under way, no second half of a decisive move to send first), and every
+// joint placed to within the controller's share of the convergence tolerance, so that the
+// pose's error cannot turn into a move of its own. Everything else waits for rest.
 bool LoopCycle::poseCertain(const rig::StereoFrame& frame, const ExposurePose& pose,
                             bool return_pending_allowed) const {
-  const double timing_uncertainty =
-      std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
-  const auto stampsExposure = [](const rig::Frame& f) {
-    return f.timestamp_source == rig::TimestampSource::Simulated ||
-           f.timestamp_source == rig::TimestampSource::Driver;
-  };
-  if (timing_uncertainty >= kUncertainTimingS || latency_ours_[0] || latency_ours_[1] ||
-      !stampsExposure(frame.left) || !stampsExposure(frame.right) || readback_.confirming() ||
-      (pending_return_ && !return_pending_allowed)) {
+  const std::array<const rig::Frame*, 2> eyes{&frame.left, &frame.right};
+  for (int eye = 0; eye < 2; ++eye) {
+    const rig::Frame& f = *eyes[eye];
+    if (f.timing_uncertainty_s >= kUncertainTimingS) return false;
+    const bool stamps_exposure = f.timestamp_source == rig::TimestampSource::Simulated ||
+                                 f.timestamp_source == rig::TimestampSource::Driver;
+    const bool window_measured = latency_ours_[eye] && latency_.learning(eye).spreadS();
+    if (latency_ours_[eye] ? !window_measured : !stamps_exposure) return false;
+  }
+  const control::MovingFrames wanted = controller_->movingFrames();
+  if (readback_.confirming() ||
+      (pending_return_ && !return_pending_allowed && !wanted.before_return)) {
     return false;
   }
   constexpr double kDegPerRad = 180.0 / M_PI;
@@ -400,7 +423,8 @@ bool LoopCycle::poseCertain(const rig::StereoFrame& frame, const ExposurePose& p
                                      context_.camera(geometry::Eye::Right).fx()) /
                             kDegPerRad;
   const double largest_deg = *std::max_element(pose.sigma_deg.begin(), pose.sigma_deg.end());
-  return largest_deg * px_per_deg <= kMovingSigmaShareOfTolerance * config_.control.converge_tolerance_px;
+  const double share = wanted.sigma_share_of_tolerance;
+  return largest_deg * px_per_deg <= share * config_.control.converge_tolerance_px;
 }
 
 // Every horn is modelled on its target at the exposure (not merely on its way).

@@ -16,8 +16,9 @@ using experiment::fixateOn;
 using testing::SimLoop;
 using testing::steppedConfig;
 
-Config arrivalStamped(double true_latency_ms, std::optional<double> told_ms = std::nullopt) {
-  Config config = steppedConfig(100, "geometric");
+Config arrivalStamped(double true_latency_ms, std::optional<double> told_ms = std::nullopt,
+                      const std::string& mode = "geometric") {
+  Config config = steppedConfig(100, mode);
   config.sim.latency_ms = true_latency_ms;
   config.sim.stamp_exposure = false;
   config.cameras.left_latency_ms = config.cameras.right_latency_ms = told_ms;
@@ -110,6 +111,39 @@ TEST(LoopLatencyLearning, AHeadThatLearntItsLatencyFollowsAsWellAsOneThatWasTold
     // The learnt latency is up to a frame long (the loop waits a frame more after each move);
     // unknown, it waits a third of a second, and the RMS is two to three times the told one.
     EXPECT_LE(rms_learnt, 1.5 * rms_told + 2) << latency_ms;
+  }
+}
+
+// With its latency learnt, a camera's exposure is known to within the window its moves agree
+// on, and pursuit measures the frames taken while the horns move against the poses predicted
+// over that window, instead of waiting a latency after every command for one at rest. A
+// latency only told, on arrival stamps, gives no such window: that head still waits, and is
+// the baseline here.
+TEST(LoopLatencyLearning, PursuitMeasuresFramesTakenWhileMovingOnceTheLatencyIsLearnt) {
+  for (const double latency_ms : {50.0, 150.0}) {
+    SimLoop learnt(arrivalStamped(latency_ms, std::nullopt, "pursuit"));
+    fixateAround(learnt);
+    const loop::LoopStatus before = learnt.loop.status();
+    ASSERT_EQ(before.cameras.left.latency_origin, rig::LatencyOrigin::Measured) << latency_ms;
+    const double rms_learnt = figureEightRms(learnt);
+    const loop::LoopStatus after = learnt.loop.status();
+    const double received = static_cast<double>(after.frames_received - before.frames_received);
+    const double measured = static_cast<double>(after.frame - before.frame);
+    const double moving = static_cast<double>(after.frames_moving - before.frames_moving);
+
+    SimLoop told(arrivalStamped(latency_ms, latency_ms, "pursuit"));
+    fixateAround(told);
+    const std::uint64_t told_moving = told.loop.status().frames_moving;
+    const double rms_told = figureEightRms(told);
+    std::printf("latency %.0f ms, pursuit, learnt: %.0f %% of frames measured, %.0f %% while "
+                "moving, figure-eight RMS %.1f px; told: RMS %.1f px\n",
+                latency_ms, 100 * measured / received, 100 * moving / received, rms_learnt,
+                rms_told);
+    // Waiting for rest measured 13-20 % of the frames (the seed-like head, vergence-experiment).
+    EXPECT_GE(measured, 0.85 * received) << latency_ms;
+    EXPECT_GE(moving, 0.75 * received) << latency_ms;
+    EXPECT_EQ(told.loop.status().frames_moving, told_moving) << latency_ms;
+    EXPECT_LE(rms_learnt, 0.8 * rms_told) << latency_ms;
   }
 }
 

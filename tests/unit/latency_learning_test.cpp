@@ -136,7 +136,14 @@ struct SyntheticHead {
   }
 };
 
-double learnLeftLatency(double latency_s, int moves) {
+// What the learner applied to the left camera (-1: nothing), and the learning behind it.
+struct Learnt {
+  double applied_s = -1;
+  EyeLatencyLearning before;  // before the value was taken
+  EyeLatencyLearning after;
+};
+
+Learnt learnLeft(double latency_s, int moves) {
   SyntheticHead head(latency_s);
   LatencyLearner learner;
   std::mt19937 rng(3);
@@ -153,9 +160,32 @@ double learnLeftLatency(double latency_s, int moves) {
     learner.commanded(at, head.model, head.servos, {head.fx, head.fx}, {true, false}, true);
   }
   for (int i = 0; i < 15; ++i) learner.observe(head.next(), {0, 0});
+  Learnt learnt;
+  learnt.before = learner.learning(0);
   const auto update = learner.takeUpdate(0);
   EXPECT_FALSE(learner.takeUpdate(1)) << "the right camera was not the learner's";
-  return update.value_or(-1);
+  learnt.applied_s = update.value_or(-1);
+  learnt.after = learner.learning(0);
+  return learnt;
+}
+
+double learnLeftLatency(double latency_s, int moves) { return learnLeft(latency_s, moves).applied_s; }
+
+// The applied value is the top of what the moves allow; the window down to their bottom holds
+// the truth (the latency and the dead time the model does not know), so a frame placed over it
+// is placed where it was exposed.
+TEST(LatencyLearner, TheWindowBelowTheAppliedValueHoldsTheTruth) {
+  for (const double latency : {0.0, 0.050, 0.150}) {
+    const Learnt learnt = learnLeft(latency, 12);
+    EXPECT_FALSE(learnt.before.spreadS()) << "nothing applied yet";
+    ASSERT_TRUE(learnt.after.spreadS()) << latency;
+    const double spread = *learnt.after.spreadS();
+    const double truth = latency + 0.008;
+    EXPECT_GE(spread, 0) << latency;
+    EXPECT_LE(spread, 1.0 / 30 + 0.002) << "a frame period at most: " << latency;
+    EXPECT_LE(learnt.applied_s - spread, truth + 0.002) << latency;
+    EXPECT_GE(learnt.applied_s, truth - 0.002) << latency;
+  }
 }
 
 TEST(LatencyLearner, LearnsACameraLatencyFromTheHeadsMovesOnTheSafeSide) {

@@ -57,6 +57,15 @@ struct ControlCommand {
   std::string reason;      // "fixate", "step", "ray search", "sweep"
 };
 
+// What a frame taken while the horns moved must meet before a controller sees it.
+struct MovingFrames {
+  // Every joint's predicted angle known to within this share of the convergence tolerance
+  // (in pixels of image motion).
+  double sigma_share_of_tolerance = 0.5;
+  // Also while a decisive move's second half is still to be sent (its via on the way).
+  bool before_return = false;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -79,6 +88,10 @@ class Controller {
   // One fixation on request (the seed's space key); false when the mode has none.
   virtual bool requestFixation() { return false; }
   virtual void setContext(const ControlContext& context) = 0;
+  // Which frames taken while the horns moved this controller is handed. The default suits one
+  // that aims from a single frame's view, which would turn the pose's error into a move of its
+  // own; one that filters many frames, each weighted by its sigma, can take more.
+  virtual MovingFrames movingFrames() const { return {}; }
 };
 
 // Both eyes see the face within the tolerance of their principal points, as far as the joints

@@ -53,6 +53,16 @@ class PursuitController final : public Controller {
                                        const HeadState& head) override;
   void reset() override;
   void setContext(const ControlContext& context) override;
+  // While pursuing, a moving frame's pose is one measurement among many in the filter,
+  // weighted by its sigma (measure()), and the aim is absolute, so neither a pose known to a
+  // few pixels nor a via on the way spoils it: on cameras 50-150 ms late whose latency is
+  // learnt, taking them halved the figure-eight's error (README). A still face is fixated from
+  // one frame, as geometric mode does, and takes the loop's default.
+  static constexpr double kPursuingMovingSigmaShare = 4.0;
+  MovingFrames movingFrames() const override {
+    if (!pursuing_) return {};
+    return {kPursuingMovingSigmaShare, true};
+  }
 
   // For tests and the status: the face's tracks and whether it is being pursued.
   const TargetFilter& filter() const { return filter_; }

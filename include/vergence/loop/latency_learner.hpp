@@ -40,6 +40,9 @@ struct EyeLatencyLearning {
   std::size_t moves = 0;                    // bounds in the vote
   std::optional<LatencyConsensus> consensus;
   std::optional<double> applied_s;          // what this learner last applied
+  // How much shorter than the applied value the latency may be, as the moves now agree
+  // (the applied top minus the consensus's bottom): the window a frame's exposure lies in.
+  std::optional<double> spreadS() const;
 };
 
 class LatencyLearner {

@@ -31,12 +31,10 @@ class LoopCycle {
  public:
   // Readings averaged for depth_mm while a fixation holds (cleared by every move).
   static constexpr std::size_t kDepthAverage = 5;
-  // Cameras whose frames' timing is more uncertain than this (arrival stamps, a latency learnt
-  // or unknown) are not told still by the settle model alone, nor measured while moving.
+  // Cameras whose frames' timing is more uncertain than this (a latency unknown) are not told
+  // still by the settle model alone, nor measured while moving. (A learnt latency leaves a few
+  // milliseconds here; the window its moves agree on comes on top, in exposureWindows.)
   static constexpr double kUncertainTimingS = 0.010;
-  // A frame taken while moving is used when every joint's predicted angle is known to within
-  // this share of the convergence tolerance (in pixels of image motion).
-  static constexpr double kMovingSigmaShareOfTolerance = 0.5;
   // Its depth is left out when the angles' uncertainty alone makes it this uncertain.
   static constexpr double kMostMovingDepthShare = 0.05;
 
@@ -84,6 +82,7 @@ class LoopCycle {
   void measureDepth(const vision::StereoFaces& faces, const control::HeadState& head,
                     double time_s);
   static double meanDepth(const std::vector<DepthReadingSample>& readings);
+  std::array<rig::ExposureEstimate, 2> exposureWindows(const rig::StereoFrame& frame) const;
   ExposurePose poseAt(const rig::StereoFrame& frame) const;
   // `return_pending_allowed`: certain enough to send a pending return from (not to measure).
   bool poseCertain(const rig::StereoFrame& frame, const ExposurePose& pose,
