@@ -36,7 +36,15 @@ std::vector<MovingScenario> movingScenarios() {
   step.start_mm = {0, 0, 1500};
   step.step_to_mm = {0, 0, 300};
   step.duration_s = 5;
-  return {slow, fast, step};
+  // The figure-eight's centre held still: where the loop keeps a face that does not move, and
+  // the depth there (the issue asks pursuit for geometric's depth on a still target).
+  MovingScenario still;
+  still.name = "still at 60 cm";
+  still.kind = MovingScenario::Kind::Step;
+  still.start_mm = slow.start_mm;
+  still.step_to_mm = slow.start_mm;
+  still.duration_s = 5;
+  return {slow, fast, step, still};
 }
 
 MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
@@ -80,6 +88,7 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
   const double t0 = clock.now();
   const cv::Point2d centre(image_size.width / 2.0, image_size.height / 2.0);
   std::array<double, 2> sum2{};
+  std::array<cv::Point2d, 2> offset_sum{};
   std::array<int, 2> seen{};
   double depth_sum2 = 0, depth_abs = 0, last_t = t0;
   loop::LoopStatus last = before;
@@ -120,6 +129,7 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
       }
       const double e = cv::norm(*p - centre);
       sum2[eye] += e * e;
+      offset_sum[eye] += *p - centre;
       ++seen[eye];
       out.worst_px[eye] = std::max(out.worst_px[eye], e);
       off = off || e > kOffTargetPx;
@@ -136,6 +146,7 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
   out.duration_s = last_t - t0;
   for (int eye = 0; eye < 2; ++eye) {
     out.rms_px[eye] = seen[eye] ? std::sqrt(sum2[eye] / seen[eye]) : 0;
+    if (seen[eye]) out.mean_offset_px[eye] = offset_sum[eye] / seen[eye];
   }
   out.frames_out_of_view = out.frames - std::min(seen[0], seen[1]);
   if (out.depth_frames) {
@@ -212,6 +223,9 @@ nlohmann::json movingJson(const std::vector<MovingResult>& results) {
                     {"duration_s", r.duration_s},
                     {"rms_px", {{"left", r.rms_px[0]}, {"right", r.rms_px[1]}}},
                     {"worst_px", {{"left", r.worst_px[0]}, {"right", r.worst_px[1]}}},
+                    {"mean_offset_px",
+                     {{"left", {{"x", r.mean_offset_px[0].x}, {"y", r.mean_offset_px[0].y}}},
+                      {"right", {{"x", r.mean_offset_px[1].x}, {"y", r.mean_offset_px[1].y}}}}},
                     {"frames_out_of_view", r.frames_out_of_view},
                     {"depth_rms_mm", r.depth_rms_mm},
                     {"depth_mean_abs_mm", r.depth_mean_abs_mm},

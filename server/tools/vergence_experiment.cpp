@@ -382,7 +382,10 @@ int runMoving(const Config& base, const Arguments& args) {
           rig::SimulationControl* simulation = rig->simulation();
           if (simulation == nullptr)
             throw std::runtime_error("vergence-experiment runs on the simulated rig only");
-          loop::ControlLoop loop(config, *rig, nullptr);
+          hub::FrameHub hub;
+          loop::ControlLoop loop(config, *rig, &hub);
+          // As the depth protocol does: the head calibrates itself first, when asked to.
+          if (!args.calibrate_mm.empty() || args.chessboard) calibrate(config, loop, *rig, hub, args);
           experiment::SteppedObserver observer(loop);
           if (!args.quiet)
             std::cerr << "moving target: " << mode << ", " << scenario.name << ", " << profile
@@ -390,8 +393,10 @@ int runMoving(const Config& base, const Arguments& args) {
           experiment::MovingResult r =
               experiment::runMovingScenario(loop, observer, *simulation, rig->clock(), mode,
                                             scenario, {rig->cameras().width(), rig->cameras().height()});
-          if (args.profiles.size() > 1 || latency)
-            r.mode += " (" + profile + latencyLabel(latency) + ")";
+          const std::string calibrated = std::string(args.calibrate_mm.empty() ? "" : ", calibrated") +
+                                         (args.chessboard ? ", chessboard" : "");
+          if (args.profiles.size() > 1 || latency || !calibrated.empty())
+            r.mode += " (" + profile + latencyLabel(latency) + calibrated + ")";
           results.push_back(r);
         }
       }

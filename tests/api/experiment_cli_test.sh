@@ -56,4 +56,10 @@ for svg in (run / "figure_4_2.svg", out / "figure_5_1.svg"):
 bars = ET.parse(out / "figure_5_1.svg").getroot().findall(".//{http://www.w3.org/2000/svg}rect")
 assert len(bars) >= 1 + 4 + 1, len(bars)  # background, the seed's four, ours
 PY
+# The moving protocol calibrates first when asked to, as the depth protocol does (it once took
+# --calibrate and ignored it).
+"$EXP" --config "$WORK/config.json" --protocol moving --mode pursuit --scenario step --profile seed-like \
+  --calibrate 30,60 >"$WORK/moving.out" 2>"$WORK/moving.err" || { cat "$WORK/moving.err" >&2; fail "the calibrated moving run failed"; }
+grep -q "calibration sample at 60 cm" "$WORK/moving.err" || fail "the moving run took no calibration sample: $(cat "$WORK/moving.err")"
+grep -q "pursuit (seed-like, calibrated) | step" "$WORK/moving.out" || fail "the moving table does not say it ran calibrated: $(cat "$WORK/moving.out")"
 echo "PASS experiment_cli"

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <array>
+
+#include <opencv2/core.hpp>
 #include <nlohmann/json.hpp>
 #include <stop_token>
 #include <string>
@@ -42,6 +44,9 @@ struct MovingResult {
   double duration_s = 0;           // simulated
   std::array<double, 2> rms_px{};  // per eye (left, right), over frames with the face in view
   std::array<double, 2> worst_px{};
+  // Per eye, the mean of the face's offset from the image centre (x right, y down): a steady
+  // bias (where the loop puts the face) apart from the lag that follows the motion.
+  std::array<cv::Point2d, 2> mean_offset_px{};
   int frames_out_of_view = 0;  // the face outside either eye's image
   double depth_rms_mm = 0;     // reading against the true depth, frames with a reading
   double depth_mean_abs_mm = 0;
