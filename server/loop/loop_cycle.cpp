@@ -492,7 +492,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
     publish(frame, exposure, false, true);
     return;
   }
-  const vision::StereoFaces faces = finder_.find(frame);
+  const vision::StereoFaces faces = finder_.find(frame, at_rest);
   if (faces.pair_refused) ++pairs_refused_;
   if (at_rest && still_check_ && !stillConfirmed(frame, exposure, faces)) {
     ++skipped_;

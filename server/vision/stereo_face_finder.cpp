@@ -1,6 +1,7 @@
 // Both eyes' face search, stereo choice and sub-pixel refinement for one stereo frame.
 #include "vergence/vision/stereo_face_finder.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <stdexcept>
 
@@ -41,7 +42,7 @@ EyeSearch StereoFaceFinder::searchEye(int eye, const rig::Frame& frame) {
   }
 }
 
-StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
+StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame, bool head_at_rest) {
   const auto start = std::chrono::steady_clock::now();
   // The right eye on the helper thread while this one does the left: each tracker owns its
   // own cascade, so nothing is shared between them. A failure on either side reaches the
@@ -70,7 +71,7 @@ StereoFaces StereoFaceFinder::find(const rig::StereoFrame& frame) {
     faces.eyes[eye] = FaceMeasurement{box, centreOf(box), searches[eye]->tracked,
                                       searches[eye]->detect_ms, d.neighbours};
   }
-  if (faces.eyes[0]) holdLeftPoint(*faces.eyes[0]);
+  if (faces.eyes[0]) holdLeftPoint(*faces.eyes[0], head_at_rest);
   if (faces.both()) {
     const cv::Point2d c = faces.eyes[0]->centre;
     const cv::Size2d size = faces.eyes[0]->box.size();
@@ -108,24 +109,67 @@ void StereoFaceFinder::refuseDifferentFaces(StereoFaces& faces) {
   }
 }
 
-void StereoFaceFinder::holdLeftPoint(FaceMeasurement& left) {
+void StereoFaceFinder::holdLeftPoint(FaceMeasurement& left, bool head_at_rest) {
   if (anchor_) {
     const auto match = matchFacePatch(anchor_->gray, anchor_->box, gray_[0], left.centre);
     if (match) {
-      left.centre = centreOf(anchor_->box) + match->offset;
-      // The face grew or shrank (it moved in depth): the same point, anchored afresh at the
-      // new scale, so that the point followed never jumps.
-      const double ratio = left.box.width / anchor_->box.width;
+      const cv::Point2d held = centreOf(anchor_->box) + match->offset;
+      // Where the face's centre is, from the boxes: a running mean over the first frames, then
+      // a moving one, so that it follows what the held point gathers as the scale changes.
+      anchor_->frames = std::min(anchor_->frames + 1, kTieFrames);
+      const cv::Point2d box_offset = centreOf(left.box) - held;
+      anchor_->tie_px += (box_offset - anchor_->tie_px) / anchor_->frames;
+      anchor_->recent_tie_px +=
+          (box_offset - anchor_->recent_tie_px) / std::min(anchor_->frames, kWidthFrames);
+      // The point goes there only as fast as the face moves in the image: a face at rest keeps
+      // a still point (a converged head is not sent after the boxes' mean as it settles), a
+      // followed face is brought onto its centre within a few frames. Only on frames exposed
+      // with the head at rest: its own moves move the face in the image too, and counted as
+      // the face's motion the correction fed itself (geometric sent 11 commands after reading
+      // a still face at 30 cm on a seed-like head).
+      const double motion_px = anchor_->last_held ? cv::norm(held - *anchor_->last_held) : 0.0;
+      anchor_->last_held = held;
+      if (head_at_rest && motion_px > kStillPx) {
+        const cv::Point2d gap = anchor_->tie_px - anchor_->applied_px;
+        const double step =
+            std::min({cv::norm(gap), kTieShareOfMotion * motion_px, kTieStepPx});
+        if (step > 0) anchor_->applied_px += gap * (step / cv::norm(gap));
+      }
+      left.centre = held + anchor_->applied_px;
+      // The face grew or shrank (it moved in depth): anchored afresh at the new scale, on the
+      // last few boxes' centre. Judged by the boxes' mean width: a face near the middle of two
+      // of the detector's scales gets boxes of either (43 and 57 px at 110 cm), and judged box
+      // by box it was anchored afresh on almost every frame. Anchored on the point held rather
+      // than on the boxes, each renewal carried what the match at the old scale had put off
+      // the centre into the new anchor: straight ahead from 110 to 60 cm the held point stayed
+      // where it was while the boxes' centre went 6.5 px down with the face's, and the tie
+      // above could not help, since the face did not move across the image.
+      anchor_->width_px +=
+          (left.box.width - anchor_->width_px) / std::min(anchor_->frames, kWidthFrames);
+      const double ratio = anchor_->width_px / anchor_->box.width;
       if (ratio < 0.8 || ratio > 1.25) {
-        const cv::Size2d size = left.box.size();
-        anchor_ = Anchor{gray_[0].clone(), cv::Rect2d(left.centre.x - size.width / 2,
-                                                      left.centre.y - size.height / 2,
-                                                      size.width, size.height)};
+        // Unless the boxes agree with the point to within their own jitter: then the point
+        // stays where it is, and the tie above takes it the rest of the way as the face moves.
+        if (cv::norm(anchor_->recent_tie_px) > kRenewJumpShare * anchor_->width_px) {
+          left.centre = held + anchor_->recent_tie_px;
+        }
+        const cv::Size2d size(anchor_->width_px,
+                              anchor_->width_px * left.box.height / left.box.width);
+        Anchor renewed;
+        renewed.gray = gray_[0].clone();
+        renewed.box = cv::Rect2d(left.centre.x - size.width / 2, left.centre.y - size.height / 2,
+                                 size.width, size.height);
+        renewed.width_px = anchor_->width_px;
+        renewed.last_held = left.centre;
+        anchor_ = std::move(renewed);
       }
       return;
     }
   }
-  anchor_ = Anchor{gray_[0].clone(), left.box};
+  anchor_.emplace();
+  anchor_->gray = gray_[0].clone();
+  anchor_->box = left.box;
+  anchor_->width_px = left.box.width;
 }
 
 void StereoFaceFinder::shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px) {

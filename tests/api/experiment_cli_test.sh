@@ -62,4 +62,17 @@ PY
   --calibrate 30,60 >"$WORK/moving.out" 2>"$WORK/moving.err" || { cat "$WORK/moving.err" >&2; fail "the calibrated moving run failed"; }
 grep -q "calibration sample at 60 cm" "$WORK/moving.err" || fail "the moving run took no calibration sample: $(cat "$WORK/moving.err")"
 grep -q "pursuit (seed-like, calibrated) | step" "$WORK/moving.out" || fail "the moving table does not say it ran calibrated: $(cat "$WORK/moving.out")"
+# Calibrated from 22, 45 and 110 cm, a still face at 60 cm is held in the middle of both images:
+# the face point followed once stayed 6.5 px off the face's centre there (anchored afresh on
+# the point at each new scale), and calibration learnt the offset as a tilt offset.
+"$EXP" --config "$(dirname "$0")/../../config/seed-100mm.json" --protocol moving --mode geometric \
+  --scenario still --profile seed-like --calibrate 22,45,110 --quiet --out "$WORK/still" \
+  >"$WORK/still.out" 2>"$WORK/still.err" || { cat "$WORK/still.err" >&2; fail "the calibrated still run failed"; }
+python3 - "$WORK/still/moving.json" <<'PY' || fail "the calibrated still face: $(cat "$WORK/still.out")"
+import json, sys
+run = json.load(open(sys.argv[1]))["runs"][0]
+assert run["error"] is None and run["scenario"] == "still at 60 cm", run
+assert run["rms_px"]["left"] < 2 and run["rms_px"]["right"] < 2, run["rms_px"]
+assert run["depth_rms_mm"] < 5, run["depth_rms_mm"]
+PY
 echo "PASS experiment_cli"

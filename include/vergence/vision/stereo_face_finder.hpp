@@ -45,7 +45,9 @@ class StereoFaceFinder {
 
   // A search that throws (in either eye's task) is logged and counted with the eye named, and
   // rethrown to the caller as std::runtime_error("face search, <eye> eye: ...").
-  StereoFaces find(const rig::StereoFrame& frame);
+  // `head_at_rest`: the frame was exposed with every joint still, so the face's motion in the
+  // image is its own (the followed point is tied to the face's centre only then).
+  StereoFaces find(const rig::StereoFrame& frame, bool head_at_rest = true);
   // The head turned: shift each eye's track by the image motion it causes.
   void shift(const std::array<cv::Point2d, 2>& delta_px, double sigma_px);
   void reset();
@@ -55,16 +57,44 @@ class StereoFaceFinder {
   rig::FailureRecord failures() const { return failures_->snapshot(); }
 
  private:
-  // The left face as first seen: its box centre is the face point followed.
+  // The left face as first seen: its box centre is the face point followed. The point held by
+  // patch correlation is smooth but keeps whatever offset its anchor box had from the face's
+  // centre (that box's jitter), and gathers more each time it is anchored afresh at a new
+  // scale (a patch matched at another scale peaks a little off its centre): on the seed-like
+  // head, after calibration samples at 22, 45 and 110 cm, it stood 6.5 px above the simulated
+  // face's centre at 60 cm, and calibration had learnt that as a tilt offset. The detector's
+  // box centre jitters by pixels but has no such drift, so the held point's mean offset from it
+  // (`tie_px`) says where the face's centre is, and the point is moved there (`applied_px`).
   struct Anchor {
     cv::Mat gray;
     cv::Rect2d box;
+    cv::Point2d tie_px{};      // mean of (box centre - held point)
+    cv::Point2d recent_tie_px{};  // the same over the last kWidthFrames frames
+    cv::Point2d applied_px{};  // added to the held point: towards tie_px while the face moves
+    int frames = 0;            // frames in tie_px's mean, up to kTieFrames
+    double width_px = 0;       // the boxes' mean width, over the last kWidthFrames frames
+    std::optional<cv::Point2d> last_held;
   };
+  static constexpr int kTieFrames = 30;
+  static constexpr int kWidthFrames = 5;
+  // The point moves towards the centre by at most this share of the face's own motion in the
+  // image that frame, and not at all below kStillPx (the match's own jitter at rest).
+  // And by at most kTieStepPx a frame, so that a fixation's jump of the eyes (the face
+  // crossing half the image in a frame) does not move the point it was aimed by: at 0.1 of
+  // the motion without it, 1 fixation in 18 took a third command for one eye.
+  static constexpr double kTieShareOfMotion = 0.1;
+  static constexpr double kTieStepPx = 0.2;
+  static constexpr double kStillPx = 0.3;
+  // A renewed anchor moves onto the last kWidthFrames boxes' centre when that is further from
+  // the point than this share of the face's width: the boxes jitter by about 1 % of it, their
+  // mean by half that, so a jump is a real offset (6.4 % when the point had stayed behind),
+  // and a jump for nothing would cost a converging head one more move.
+  static constexpr double kRenewJumpShare = 0.03;
   // Below it, and with no match for the face point, two detections are two different faces
   // (faceBoxLikeness's figures).
   static constexpr double kMinPairLikeness = 0.6;
   void refuseDifferentFaces(StereoFaces& faces);
-  void holdLeftPoint(FaceMeasurement& left);
+  void holdLeftPoint(FaceMeasurement& left, bool head_at_rest);
   EyeSearch searchEye(int eye, const rig::Frame& frame);
 
   std::array<FaceTracker, 2> trackers_;
