@@ -175,11 +175,21 @@ void SimulatedStereoCamera::pace(std::stop_token stop) {
 std::optional<rig::StereoFrame> SimulatedStereoCamera::next(double timeout_s) {
   std::optional<rig::StereoFrame> frame;
   if (stepped_clock_) {
-    stepped_clock_->advance(1.0 / settings_.fps);
-    const double now = stepped_clock_->now();
-    expose(now);
-    frame = deliverDue(now);
-    if (!frame) return std::nullopt;  // cannot happen: the pipeline starts full
+    // From event to event: each exposure on the frame clock, and each frame's arrival its true
+    // latency after its exposure, between the exposures where the latency puts it (not at the
+    // next one: a 50 ms camera at 30 fps would arrive 67 ms late, and always just as a frame is
+    // exposed, which no real camera does).
+    const double period = 1.0 / settings_.fps;
+    if (next_exposure_s_ < 0) next_exposure_s_ = stepped_clock_->now() + period;
+    while (in_flight_.empty() || in_flight_.front().delivery_s >= next_exposure_s_ - kDueSlackS) {
+      stepped_clock_->set(std::max(stepped_clock_->now(), next_exposure_s_));
+      expose(next_exposure_s_);
+      next_exposure_s_ += period;
+      if (!in_flight_.empty() && in_flight_.front().delivery_s <= stepped_clock_->now() + kDueSlackS) break;
+    }
+    stepped_clock_->set(std::max(stepped_clock_->now(), in_flight_.front().delivery_s));
+    frame = deliverDue(stepped_clock_->now());
+    if (!frame) return std::nullopt;  // cannot happen: one is due by now
   } else {
     std::unique_lock lock(mutex_);
     const auto timeout = std::chrono::duration<double>(timeout_s);

@@ -73,9 +73,9 @@ TEST(CalibrationProcedures, TimingMeasuresEachEyesLatencyToWithinAFrameAndApplie
   const nlohmann::json job = run(head.service, "timing");
   ASSERT_EQ(job["state"], "done") << job.dump();
   std::printf("timing: %s\n", job["result"].dump().c_str());
-  // Stepped, a frame arrives at the first step at or after exposure + 120 ms: 133.3 ms late.
+  // Stepped, a frame arrives 120 ms after its exposure, between two exposures as a real one does.
   const double period_ms = 1000.0 / truth.cameras.fps;
-  const double true_ms = std::ceil(120.0 / period_ms - 1e-9) * period_ms;
+  const double true_ms = 120.0;
   EXPECT_EQ(job["result"]["applied"], true);
   const rig::StereoCameraStatus cameras = head.rig->cameras().status();
   for (int e = 0; e < 2; ++e) {

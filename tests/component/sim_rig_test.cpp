@@ -196,6 +196,28 @@ TEST(SimRig, ALatencyInMillisecondsArrivesThatLateWithTheExposureStamped) {
   EXPECT_EQ(status.left.latency_origin, rig::LatencyOrigin::Unknown);  // nothing was configured
 }
 
+TEST(SimRig, SteppedALatencyBetweenFramePeriodsArrivesBetweenExposures) {
+  // A 70 ms camera at 20 fps: each frame arrives 70 ms after its exposure, 20 ms after the next
+  // exposure, not at the one after (100 ms); the clock stands at the arrival.
+  Config config = stepped();
+  config.cameras.fps = 20;
+  config.sim.latency_ms = 70;
+  auto r = makeSimulatedRig(config);
+  double last_arrival = -1;
+  for (int i = 1; i <= 8; ++i) {
+    const auto frame = r->cameras().next(1);
+    ASSERT_TRUE(frame);
+    EXPECT_GT(frame->left.arrival_s, last_arrival);
+    last_arrival = frame->left.arrival_s;
+    if (i < 3) continue;  // the pipeline's first frames, exposed before the start
+    EXPECT_NEAR(frame->left.arrival_s - frame->left.timestamp_s, 0.07, 1e-9) << i;
+    EXPECT_NEAR(r->clock().now(), frame->left.arrival_s, 1e-9) << i;
+    // Exposures stay on the frame clock.
+    const double ticks = frame->left.timestamp_s * 20;
+    EXPECT_NEAR(ticks, std::round(ticks), 1e-6) << i;
+  }
+}
+
 TEST(SimRig, ArrivalStampsHideTheExposureAndOnlyTheConfiguredLatencyCorrectsThem) {
   Config config = stepped();
   config.cameras.fps = 20;

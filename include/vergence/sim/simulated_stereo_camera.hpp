@@ -92,6 +92,7 @@ class SimulatedStereoCamera final : public rig::StereoCamera {
   // Touched by the producing side only (the thread in real time, next() when stepped).
   std::deque<InFlight> in_flight_;  // exposed, not yet delivered, oldest first
   std::uint64_t renders_ = 0;
+  double next_exposure_s_ = -1;  // stepped: the frame clock's next tick (-1 before the first)
   std::uint64_t delivered_ = 0;
 
   mutable std::mutex mutex_;
