@@ -3,30 +3,9 @@
 
 #include <cmath>
 
-#include "vergence/geometry/joint_mapping.hpp"
+#include "vergence/loop/view_motion.hpp"
 
 namespace vergence::loop {
-
-namespace {
-
-// An eye's view direction (degrees): across, pan plus the eye's turn toward the right (the
-// left eye's inward turn, the right eye's outward one); up and down, the tilt.
-cv::Point2d viewDeg(int eye, double time_s, const control::SettleModel& settle, const ServosConfig& servos) {
-  const auto angle = [&](Joint joint) {
-    return geometry::positionToAngle(servos.joint(joint), settle.positionAt(joint, time_s));
-  };
-  const double pan = angle(Joint::Pan);
-  const double across = eye == 0 ? pan + angle(Joint::Left) : pan - angle(Joint::Right);
-  return {across, angle(Joint::Tilt)};
-}
-
-// Where a turn of the view takes the image's content: turning right moves it left, looking up
-// moves it down (image y points down).
-cv::Point2d contentShiftPx(cv::Point2d deg, double fx) {
-  return {-fx * deg.x * CV_PI / 180.0, fx * deg.y * CV_PI / 180.0};
-}
-
-}  // namespace
 
 LatencyLearner::LatencyLearner(LatencyLearnerOptions options) : options_(options) {}
 
@@ -34,13 +13,12 @@ LatencyLearner::ViewMove LatencyLearner::viewMove(int eye, double time_s,
                                                   const control::SettleModel& settle,
                                                   const ServosConfig& servos, double fx, double px) {
   ViewMove move;
-  const cv::Point2d start = viewDeg(eye, time_s, settle, servos);
-  move.shift_px = contentShiftPx(
-      viewDeg(eye, time_s + control::SettleModel::kHistoryS / 2, settle, servos) - start, fx);
+  move.shift_px = modelledViewShiftPx(eye, time_s, time_s + control::SettleModel::kHistoryS / 2,
+                                      settle, servos, fx);
   if (cv::norm(move.shift_px) < px) return move;
   // The model's profile, a millisecond at a time: servos take tens of milliseconds at most.
   for (double t = 0; t <= 0.5; t += 0.001) {
-    if (cv::norm(contentShiftPx(viewDeg(eye, time_s + t, settle, servos) - start, fx)) >= px) {
+    if (cv::norm(modelledViewShiftPx(eye, time_s, time_s + t, settle, servos, fx)) >= px) {
       move.onset_s = time_s + t;
       break;
     }
