@@ -113,7 +113,8 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
       break;
     }
     last = frame->status;
-    // The truth now; stepped, "now" is this frame's exposure (the loop has not moved since).
+    // The truth now; stepped, "now" is this frame's arrival (its exposure plus the camera's
+    // latency; the loop has not moved since).
     const rig::SimulationState truth = simulation.simulationState();
     const double dt = truth.time_s - last_t;
     last_t = truth.time_s;
@@ -167,6 +168,8 @@ MovingResult runMovingScenario(loop::ControlLoop& loop, LoopObserver& observer,
     out.frames_used = static_cast<double>(last.frames_processed - before.frames_processed) / frames;
     out.frames_moving =
         static_cast<double>(last.frames_moving - before.frames_moving) / frames;
+    out.frames_timed_by_image =
+        static_cast<double>(last.frames_timed_by_image - before.frames_timed_by_image) / frames;
   }
   return out;
 }
@@ -237,7 +240,8 @@ nlohmann::json movingJson(const std::vector<MovingResult>& results) {
                      {{"pan", r.joint_commands_per_s[0]}, {"tilt", r.joint_commands_per_s[1]},
                       {"left", r.joint_commands_per_s[2]}, {"right", r.joint_commands_per_s[3]}}},
                     {"frames_used", r.frames_used},
-                    {"frames_moving", r.frames_moving}});
+                    {"frames_moving", r.frames_moving},
+                    {"frames_timed_by_image", r.frames_timed_by_image}});
   }
   return {{"protocol", "moving"}, {"runs", runs}};
 }

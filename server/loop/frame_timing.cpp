@@ -15,14 +15,15 @@ ExposureWindow exposureOf(double left_s, double left_uncertainty_s, double right
   return w;
 }
 
-FrameMotion frameMotion(const control::SettleModel& settle, const ExposureWindow& exposure) {
+FrameMotion frameMotion(const control::SettleModel& settle, const ExposureWindow& exposure,
+                        double jitter_s) {
   FrameMotion m;
   m.exposure_s = exposure.exposure_s;
   m.uncertainty_s = std::max(0.0, exposure.uncertainty_s);
   const double from = m.exposure_s - m.uncertainty_s;
   const double to = m.exposure_s + m.uncertainty_s;
   m.at_rest = settle.restingOver(from, to);
-  const double jitter = control::SettleModel::kTimingJitterS;
+  const double jitter = jitter_s;
   for (Joint joint : kAllJoints) {
     const int i = static_cast<int>(joint);
     m.position_qus[i] = settle.positionAt(joint, m.exposure_s);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "vergence/control/acquisition.hpp"
@@ -127,6 +128,7 @@ void LoopCycle::restart() {
   controller_->reset();
   finder_.reset();
   readback_.restart();
+  resolver_.forget();
   readings_.clear();
   converged_ = false;
 }
@@ -383,14 +385,45 @@ std::array<rig::ExposureEstimate, 2> LoopCycle::exposureWindows(const rig::Stere
   return window;
 }
 
+// Each eye's exposure window for this frame, narrowed by the image where the frame was taken
+// while moving within a learnt latency's window (exposure_resolver.hpp), and when it was
+// exposed. Every frame passes through: one whose view comes out known is the next ones'
+// reference.
+void LoopCycle::resolveExposures(const rig::StereoFrame& frame, bool moving) {
+  windows_ = exposureWindows(frame);
+  const std::array<const rig::Frame*, 2> eyes{&frame.left, &frame.right};
+  windows_narrowed_ = windows_verified_ = true;
+  dated_exposure_s_ = std::numeric_limits<double>::infinity();
+  for (int eye = 0; eye < 2; ++eye) {
+    const bool learnt = latency_ours_[eye] && latency_.learning(eye).spreadS().has_value();
+    const geometry::Eye side = eye == 0 ? geometry::Eye::Left : geometry::Eye::Right;
+    const ResolvedExposure resolved =
+        resolver_.resolve(eye, *eyes[eye], windows_[eye], learnt, moving, settle_,
+                          config_.servos, context_.camera(side).fx());
+    windows_[eye] = resolved.estimate;
+    windows_narrowed_ = windows_narrowed_ && resolved.narrowed;
+    windows_verified_ = windows_verified_ && resolved.verified;
+    // A measurement is dated where the images agree this camera's frames are exposed; until
+    // they do, at the stamp as corrected (the top of the learnt latency).
+    dated_exposure_s_ =
+        std::min(dated_exposure_s_, resolved.dated_s.value_or(eyes[eye]->timestamp_s));
+  }
+  if (moving && windows_narrowed_) ++timed_by_image_;
+}
+
 // Where the head looked from when the frame was exposed: the settle model's prediction, with
 // the timing's and the model's uncertainty (frame_timing.hpp). A frame exposed before the last
-// command (a camera's latency) is placed where the head rested then.
-ExposurePose LoopCycle::poseAt(const rig::StereoFrame& frame) const {
-  const auto window = exposureWindows(frame);
-  const FrameMotion motion =
-      frameMotion(settle_, exposureOf(window[0].timestamp_s, window[0].uncertainty_s,
-                                      window[1].timestamp_s, window[1].uncertainty_s));
+// command (a camera's latency) is placed where the head rested then. A window the image
+// narrowed is placed against the moves as they showed, so the model's timing jitter is not
+// added again; where both eyes' own images showed the views where the model puts them, no
+// horn lagged the model either, and its allowance for one slower than configured goes.
+ExposurePose LoopCycle::poseAt() const {
+  FrameMotion motion =
+      frameMotion(settle_,
+                  exposureOf(windows_[0].timestamp_s, windows_[0].uncertainty_s,
+                             windows_[1].timestamp_s, windows_[1].uncertainty_s),
+                  windows_narrowed_ ? 0.0 : control::SettleModel::kTimingJitterS);
+  if (windows_verified_) motion.model_error_qus = {};
   return exposurePose(context_, motion);
 }
 
@@ -471,9 +504,10 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   const double timing_uncertainty =
       std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
   const bool at_rest = settle_.settledAt(exposure - timing_uncertainty) && !readback_.confirming();
+  resolveExposures(frame, !at_rest);
   ExposurePose pose;
   if (!at_rest) {
-    pose = poseAt(frame);
+    pose = poseAt();
     // The model may call a frame still whose earliest exposure it does not (the stereo pair's
     // skew): it is still not at rest.
     pose.moving = true;
@@ -507,13 +541,13 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   for (int eye = 0; eye < 2; ++eye) faces_[eye] = toFaceBox(faces.eyes[eye]);
   updateTarget(faces);
   control::HeadState head{angles(), rig_.clock().now(), depth_mean_mm_};
-  head.exposure_s = exposure;
+  head.exposure_s = dated_exposure_s_;
   if (!at_rest) {
     head.exposure_angles = pose.angles;
     head.exposure_sigma_deg = pose.sigma_deg;
     head.moving = true;
   }
-  measureDepth(faces, head, exposure);
+  measureDepth(faces, head, dated_exposure_s_);
   head.depth_mm = depth_mean_mm_;
   // The contract's convergence: both eyes within tolerance with the servos no longer moving.
   converged_ = at_rest &&
@@ -632,6 +666,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
   s.frames_still_check = still_checks_;
   s.frames_processed = processed_;
   s.frames_moving = moving_;
+  s.frames_timed_by_image = timed_by_image_;
   s.frames_received = received_;
   s.pairs_refused = pairs_refused_;
   s.fixations = fixations_;

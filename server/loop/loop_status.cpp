@@ -113,6 +113,7 @@ nlohmann::json toJson(const LoopStatus& s) {
       {"frames_still_check", s.frames_still_check},
       {"frames_processed", s.frames_processed},
       {"frames_moving", s.frames_moving},
+      {"frames_timed_by_image", s.frames_timed_by_image},
       {"frames_received", s.frames_received},
       {"frames_dropped", s.frames_dropped},
       {"fixations", s.fixations},

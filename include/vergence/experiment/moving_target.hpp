@@ -56,6 +56,8 @@ struct MovingResult {
   std::array<double, 4> joint_commands_per_s{};  // the same per joint: pan, tilt, left, right
   double frames_used = 0;     // share of the frames received that were measured
   double frames_moving = 0;   // of the frames received, the share measured while moving
+  // of the frames received, the share placed within a learnt latency's window by their image
+  double frames_timed_by_image = 0;
 };
 
 // The simulated rig's camera size gives the image centre the error is measured from.

@@ -40,7 +40,9 @@ struct ExposureWindow {
 ExposureWindow exposureOf(double left_s, double left_uncertainty_s, double right_s,
                           double right_uncertainty_s);
 
-FrameMotion frameMotion(const control::SettleModel& settle, const ExposureWindow& exposure);
+// `jitter_s`: how far the model's timing of the moves may be off, on top of the window.
+FrameMotion frameMotion(const control::SettleModel& settle, const ExposureWindow& exposure,
+                        double jitter_s = control::SettleModel::kTimingJitterS);
 
 // Where the head looked from when the frame was exposed: the joints' physical angles through the
 // calibrated mapping, each with a one-sigma (degrees) that adds the timing's spread, the model's

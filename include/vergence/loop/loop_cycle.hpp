@@ -18,6 +18,7 @@
 #include "vergence/control/settle_model.hpp"
 #include "vergence/geometry/head_calibration.hpp"
 #include "vergence/loop/frame_sink.hpp"
+#include "vergence/loop/exposure_resolver.hpp"
 #include "vergence/loop/frame_timing.hpp"
 #include "vergence/loop/latency_learner.hpp"
 #include "vergence/loop/loop_status.hpp"
@@ -83,7 +84,8 @@ class LoopCycle {
                     double time_s);
   static double meanDepth(const std::vector<DepthReadingSample>& readings);
   std::array<rig::ExposureEstimate, 2> exposureWindows(const rig::StereoFrame& frame) const;
-  ExposurePose poseAt(const rig::StereoFrame& frame) const;
+  void resolveExposures(const rig::StereoFrame& frame, bool moving);
+  ExposurePose poseAt() const;
   // `return_pending_allowed`: certain enough to send a pending return from (not to measure).
   bool poseCertain(const rig::StereoFrame& frame, const ExposurePose& pose,
                    bool return_pending_allowed = false) const;
@@ -105,6 +107,15 @@ class LoopCycle {
   vision::StereoFaceFinder finder_;
   control::SettleModel settle_;
   PulseReadback readback_;
+  ExposureResolver resolver_;
+  // This frame's, from resolveExposures(): each eye's exposure window; whether the image
+  // narrowed both, and whether both eyes' own images showed the views the model predicts;
+  // and when the frame was exposed, as best known.
+  std::array<rig::ExposureEstimate, 2> windows_{};
+  bool windows_narrowed_ = false;
+  bool windows_verified_ = false;
+  double dated_exposure_s_ = 0;
+  std::uint64_t timed_by_image_ = 0;  // moving frames whose windows the image narrowed
   int width_, height_;
 
   bool started_ = false;

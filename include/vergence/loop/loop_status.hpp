@@ -84,6 +84,9 @@ struct LoopStatus {
   // Of those, the frames exposed while the horns moved, measured against the settle model's
   // predicted angles (frame_timing.hpp); the rest were taken at rest.
   std::uint64_t frames_moving = 0;
+  // Of those, the ones whose exposure the image placed within a learnt latency's window
+  // (exposure_resolver.hpp).
+  std::uint64_t frames_timed_by_image = 0;
   std::uint64_t frames_received = 0;   // every stereo frame, skipped ones included
   std::uint64_t frames_dropped = 0;
   std::uint64_t fixations = 0;       // geometric commands issued
