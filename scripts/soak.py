@@ -207,6 +207,12 @@ def proc_sample(pid):
     return kb("VmRSS"), len(os.listdir(f"/proc/{pid}/fd")), threads, (kb("RssAnon"), kb("RssFile"))
 
 
+def rounded(mb):
+    """A reading to two decimals, or None where the kernel does not give it (RssAnon and
+    RssFile are Linux 4.5 and later)."""
+    return None if mb is None else round(mb, 2)
+
+
 def heap_sample(port):
     """(heap in use, heap kept free) in MB from the server's /metrics; None when unreadable."""
     try:
@@ -311,7 +317,7 @@ def soak(pid, port, args, csv_path):
             row = (round(time.monotonic() - t0, 1), round(rss_mb, 2), fds, nthreads, tally.open_streams,
                    tally.open_events, tally.counts["stream_sessions"], tally.counts["event_sessions"],
                    tally.counts["polls"], tally.counts["failures"], heap_mb, heap_free_mb,
-                   round(anon_mb, 2), round(file_mb, 2))
+                   rounded(anon_mb), rounded(file_mb))
         rows.append((phase,) + row)
         print(("%-7s" + " %8s" * len(row)) % ((phase,) + row), flush=True)
 
