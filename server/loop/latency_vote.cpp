@@ -20,7 +20,12 @@ void LatencyVote::add(LatencyBound bound) {
 
 std::optional<LatencyConsensus> LatencyVote::consensus() const {
   // Where most bounds overlap, the overlap's top is one of their highs: count, for each high,
-  // the bounds that contain it, and take the best (the larger on a tie).
+  // the bounds that contain it, and take the best (the larger on a tie). A bound is open at its
+  // low end by more than rounding: moves at the same phase of the frame clock give one move's
+  // high and another's low as the same time, and counted as containing it, a lone move that
+  // saw no still frame (its low unbounded) outvoted the rest with a window of no width, below
+  // the truth (27.3 ms for a 50 ms camera).
+  constexpr double kOpenS = 1e-4;
   std::optional<LatencyConsensus> best;
   for (const LatencyBound& candidate : bounds_) {
     const double h = candidate.high_s;
@@ -29,7 +34,7 @@ std::optional<LatencyConsensus> LatencyVote::consensus() const {
     c.low_s = -1e9;
     c.moves = bounds_.size();
     for (const LatencyBound& b : bounds_) {
-      if (b.low_s < h && h <= b.high_s) {
+      if (b.low_s + kOpenS < h && h <= b.high_s) {
         ++c.agreeing;
         c.low_s = std::max(c.low_s, b.low_s);
       }

@@ -44,6 +44,21 @@ TEST(LatencyVote, AMoveThatDisagreesIsOutvotedAndTooManyLeaveNoAnswer) {
   EXPECT_FALSE(vote.consensus());
 }
 
+// Moves at the same phase of the frame clock: one move's first moved frame is another's last
+// still one, so a lone bound with no still frame ends where the others begin. It must not
+// outvote them with a window of no width below the truth.
+TEST(LatencyVote, ABoundEndingWhereTheOthersBeginDoesNotWin) {
+  LatencyVote vote(15, 3, 0.75);
+  // The same time reached through different sums: a rounding apart.
+  for (int i = 0; i < 4; ++i) vote.add({0.0273 - 1e-12, 0.0607});
+  vote.add({-1e9, 0.0273});
+  const auto c = vote.consensus();
+  ASSERT_TRUE(c);
+  EXPECT_DOUBLE_EQ(c->latency_s, 0.0607);
+  EXPECT_NEAR(c->low_s, 0.0273, 1e-9);
+  EXPECT_EQ(c->agreeing, 4u);
+}
+
 TEST(LatencyVote, OnlyTheNewestBoundsAreKept) {
   LatencyVote vote(4, 3, 0.75);
   for (int i = 0; i < 4; ++i) vote.add({0.050, 0.083});
