@@ -90,7 +90,8 @@ void LoopCycle::send(const rig::JointPositions& targets) {
   settle_.commanded(targets_, last_command_s_);
   latency_.commanded(last_command_s_, settle_, config_.servos,
                      {context_.camera(geometry::Eye::Left).fx(), context_.camera(geometry::Eye::Right).fx()},
-                     latency_ours_, reference_at_rest);
+                     {latency_ours_[0] || latency_checked_[0], latency_ours_[1] || latency_checked_[1]},
+                     reference_at_rest);
   still_check_ = true;
   still_looks_ = 0;
   still_reference_ = {};
@@ -353,6 +354,8 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
                         std::abs(*c.latency_s - *applied) < 1e-9));
     if (!ours && applied) latency_.released(eye);
     latency_ours_[eye] = ours;
+    latency_checked_[eye] = !ours && c.latency_origin == rig::LatencyOrigin::Configured;
+    if (latency_checked_[eye]) checkConfiguredLatency(eye, c);
     if (!ours || controller_->name() == "manual") continue;
     if (const std::optional<double> learnt = latency_.takeUpdate(eye)) {
       rig_.cameras().setLatencyS(eye, *learnt);
@@ -364,6 +367,29 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
   newest_earliest_exposure_s_ =
       std::min(frame.left.timestamp_s - frame.left.timing_uncertainty_s,
                frame.right.timestamp_s - frame.right.timing_uncertainty_s);
+}
+
+// A latency somebody configured is not the learner's to set, but the head's moves still time
+// the camera: when enough of them agree on a window the configured value lies well outside, the
+// status and the log say so, naming the key. (Told 150 ms on a camera that stamps its exposure,
+// every frame taken while moving was placed 150 ms early, and pursuit lost the face.) The value
+// stays in force: the log says which to set.
+void LoopCycle::checkConfiguredLatency(int eye, const rig::CameraState& camera) {
+  const std::optional<LatencyConsensus> consensus = latency_.learning(eye).consensus;
+  const bool contradicted =
+      consensus && camera.latency_s && consensus->agreeing >= kCheckAgreeingMoves &&
+      (*camera.latency_s > consensus->latency_s + kCheckMarginS ||
+       *camera.latency_s < consensus->low_s - kCheckMarginS);
+  latency_contradicted_[eye] = contradicted;
+  if (!contradicted || latency_warned_[eye]) return;
+  latency_warned_[eye] = true;
+  const auto ms = [](double s) { return std::to_string(static_cast<int>(std::lround(1000 * s))); };
+  const std::string side = eye == 0 ? "left" : "right";
+  log::warn("loop", "cameras.latency_ms (" + side + ": " + ms(*camera.latency_s) + " ms) is not what " +
+                        std::to_string(consensus->agreeing) + " of the head's moves say: the " +
+                        side + " camera's frames show them " + ms(consensus->low_s) + " to " +
+                        ms(consensus->latency_s) + " ms after its stamps; set it so, or leave it out " +
+                        "and the loop learns it");
 }
 
 // When each eye's frame was exposed. A camera whose latency this loop learnt subtracted the top
@@ -677,6 +703,8 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
     const EyeLatencyLearning learning = latency_.learning(eye);
     LatencyLearningStatus& l = s.latency_learning[eye];
     l.learning = latency_ours_[eye];
+    l.checking = latency_checked_[eye];
+    l.contradicted = latency_contradicted_[eye];
     l.moves = learning.moves;
     if (learning.consensus) {
       l.agreeing = learning.consensus->agreeing;

@@ -73,6 +73,9 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
   EXPECT_DOUBLE_EQ(*told.loop.status().cameras.left.latency_s, 0.120);
   EXPECT_FALSE(told.loop.status().latency_learning[0].learning);
   EXPECT_FALSE(told.loop.status().latency_learning[0].applied_ms);
+  // Timed against the moves all the same, and 20 ms long is within what they allow.
+  EXPECT_TRUE(told.loop.status().latency_learning[0].checking);
+  EXPECT_FALSE(told.loop.status().latency_learning[0].contradicted);
 
   Config exact = steppedConfig(100, "geometric");  // the simulator's exposure stamps
   exact.sim.latency_ms = 100;
@@ -80,6 +83,27 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
   fixateAround(simulated);
   EXPECT_EQ(simulated.loop.status().cameras.left.latency_origin, rig::LatencyOrigin::Unknown);
   EXPECT_FALSE(simulated.loop.status().cameras.left.latency_s);
+}
+
+// A camera that stamps its exposure, told 150 ms more: the value stays (somebody configured it),
+// but the moves say it is wrong, in the status and the log.
+TEST(LoopLatencyLearning, AConfiguredLatencyTheMovesContradictIsSaid) {
+  Config config = steppedConfig(100, "geometric");
+  config.sim.latency_ms = 100;  // stamped at the exposure: nothing beyond the stamp
+  config.cameras.left_latency_ms = config.cameras.right_latency_ms = 150.0;
+  SimLoop sim(config);
+  fixateAround(sim);
+  const LoopStatus status = sim.loop.status();
+  for (int eye = 0; eye < 2; ++eye) {
+    const LatencyLearningStatus& l = status.latency_learning[eye];
+    EXPECT_TRUE(l.checking) << eye;
+    EXPECT_FALSE(l.learning) << eye;
+    EXPECT_TRUE(l.contradicted) << eye;
+    ASSERT_TRUE(l.high_ms) << eye;
+    EXPECT_LT(*l.high_ms, 60) << "the moves put it near the stamp: " << eye;
+  }
+  EXPECT_EQ(status.cameras.left.latency_origin, rig::LatencyOrigin::Configured);
+  EXPECT_DOUBLE_EQ(*status.cameras.left.latency_s, 0.150);
 }
 
 // The figure-eight (300 x 150 mm at 600 mm, 100 mm/s, 12 s) after the fixations, RMS px per eye.

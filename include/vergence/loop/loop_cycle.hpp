@@ -38,6 +38,10 @@ class LoopCycle {
   static constexpr double kUncertainTimingS = 0.010;
   // Its depth is left out when the angles' uncertainty alone makes it this uncertain.
   static constexpr double kMostMovingDepthShare = 0.05;
+  // A configured latency is said to be wrong when this many moves agree on a window it lies
+  // this far outside (the moves' own bounds carry the servo's dead time, a few milliseconds).
+  static constexpr std::size_t kCheckAgreeingMoves = 5;
+  static constexpr double kCheckMarginS = 0.020;
 
   LoopCycle(const Config& config, rig::Rig& rig, FrameSink* sink);
 
@@ -97,6 +101,7 @@ class LoopCycle {
                       const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
   void learnLatency(const rig::StereoFrame& frame);
+  void checkConfiguredLatency(int eye, const rig::CameraState& camera);
 
   Config config_;
   rig::Rig& rig_;
@@ -158,6 +163,10 @@ class LoopCycle {
   // for cameras whose latency nobody else gave; the newest frame's earliest possible exposure.
   LatencyLearner latency_;
   std::array<bool, 2> latency_ours_{};
+  // A configured latency, timed against the moves all the same (checkConfiguredLatency).
+  std::array<bool, 2> latency_checked_{};
+  std::array<bool, 2> latency_contradicted_{};
+  std::array<bool, 2> latency_warned_{};
   double newest_earliest_exposure_s_ = -1e9;
   std::string last_command_;
   double last_command_s_ = 0;

@@ -48,6 +48,8 @@ struct DepthSample {
 // vote holds, the range most of them agree on, and what it applied.
 struct LatencyLearningStatus {
   bool learning = false;       // the camera's latency is the learner's to set
+  bool checking = false;       // a configured latency, timed against the moves all the same
+  bool contradicted = false;   // and the moves put it well outside (the log names the key)
   std::uint64_t moves = 0;     // moves in the vote
   std::uint64_t agreeing = 0;  // of those, the ones the consensus rests on
   std::optional<double> low_ms;   // the consensus: the latency is above this
