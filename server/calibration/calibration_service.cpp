@@ -476,8 +476,16 @@ std::string CalibrationService::refusal() const {
 
 void CalibrationService::applyLocked() {
   loop_.setCalibration(calibration_);
-  // A measured latency replaces the configured one; none (cleared) brings it back.
-  for (int eye = 0; eye < 2; ++eye) rig_.cameras().setLatencyS(eye, calibration_.latency_s[eye]);
+  // A measured latency replaces the configured one; clearing it brings that back. Only a
+  // change is passed on: set on every apply, a fit of the known distances wiped the latency
+  // the loop had learnt from its moves (none of it from this calibration), the camera's frames
+  // went back to an unknown third of a second, and pursuit after the contract's calibration
+  // used no frame taken while moving (41 px RMS on the 100 mm/s figure-eight against 2.5).
+  for (int eye = 0; eye < 2; ++eye) {
+    if (calibration_.latency_s[eye] == latency_given_s_[eye]) continue;
+    rig_.cameras().setLatencyS(eye, calibration_.latency_s[eye]);
+    latency_given_s_[eye] = calibration_.latency_s[eye];
+  }
 }
 
 json CalibrationService::documentLocked() const {

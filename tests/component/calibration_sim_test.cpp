@@ -191,6 +191,41 @@ TEST(CalibrationOnTheSimulatedHead, TheFileIsLoadedAtStartAndRefusedForAnotherBa
   }
 }
 
+// A latency the loop learnt from its moves (arrival stamps, nobody told it) is the loop's, not
+// the calibration's: a fit of the known distances, and forgetting the fit, leave it in place.
+// (Each once set the camera back to an unknown latency, and pursuit after the contract's
+// calibration used no frame taken while moving.)
+TEST(CalibrationOnTheSimulatedHead, ALatencyTheLoopLearntOutlivesTheFitAndItsDeletion) {
+  Config config = seedLikeConfig(11);
+  config.sim.latency_ms = 100;
+  config.sim.stamp_exposure = false;
+  loop::testing::SimLoop sim(config);
+  CalibrationService service(config, sim.loop, *sim.rig, hub);
+  for (double d : {250.0, 450.0, 800.0}) {
+    sim.rig->placeTarget({0, 0, d});
+    service.addSample({0, 0, d}, true);
+  }
+  const rig::CameraState learnt = sim.loop.status().cameras.left;
+  ASSERT_EQ(learnt.latency_origin, rig::LatencyOrigin::Measured) << "learnt while sampling";
+  ASSERT_TRUE(learnt.latency_s);
+  EXPECT_GE(*learnt.latency_s, 0.100);
+
+  const auto expectStillLearnt = [&](const char* after) {
+    sim.loop.step();
+    const loop::LoopStatus status = sim.loop.status();
+    EXPECT_EQ(status.cameras.left.latency_origin, rig::LatencyOrigin::Measured) << after;
+    ASSERT_TRUE(status.cameras.left.latency_s) << after;
+    EXPECT_NEAR(*status.cameras.left.latency_s, *learnt.latency_s, 0.006) << after;
+    EXPECT_LT(status.cameras.left.timing_uncertainty_s, 0.01) << after;
+    EXPECT_TRUE(status.latency_learning[0].learning) << after;
+  };
+  service.solve();
+  expectStillLearnt("the fit");
+  service.clear();
+  expectStillLearnt("forgetting the fit");
+  std::filesystem::remove(config.calibration.file);
+}
+
 TEST(CalibrationOnTheSimulatedHead, ASampleNeedsAnAutomaticModeAndAFace) {
   Config config = seedLikeConfig(7);
   loop::testing::SimLoop sim(config);

@@ -101,6 +101,9 @@ class CalibrationService {
   std::vector<CalibrationSample> samples_;
   std::optional<KnownDistanceFit> fit_;
   geometry::HeadCalibration calibration_;
+  // The latency each camera was last given from calibration_ (the timing procedure's), so that
+  // only a change of it is passed on: a fit or a lens leaves the latency the loop learnt alone.
+  std::array<std::optional<double>, 2> latency_given_s_{};
   std::string fitted_at_;
   std::string refusal_;
   std::atomic<bool> sampling_{false};
