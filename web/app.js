@@ -309,10 +309,15 @@ function cameraTiming(camera) {
 
 // What the loop's latency learning rests on, for the timing's tooltip.
 function learntFrom(learning) {
-  if (!learning || !learning.learning) return '';
+  if (!learning) return '';
+  // A configured value the moves contradicted: what was configured, and what replaced it.
+  const replaced = learning.replaced_configured_ms != null
+    ? `, replaces the configured ${fmt(learning.replaced_configured_ms, 0)} ms` : '';
+  if (learning.checking && learning.contradicted) return ', contradicted by the moves';
+  if (!learning.learning) return replaced;
   if (learning.high_ms == null) return `, learning (${learning.moves} moves so far)`;
   return `, learnt from ${learning.agreeing} of ${learning.moves} moves: ` +
-    `${fmt(learning.low_ms, 0)}-${fmt(learning.high_ms, 0)} ms`;
+    `${fmt(learning.low_ms, 0)}-${fmt(learning.high_ms, 0)} ms${replaced}`;
 }
 
 function updateSystem(s) {

@@ -355,7 +355,10 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
     if (!ours && applied) latency_.released(eye);
     latency_ours_[eye] = ours;
     latency_checked_[eye] = !ours && c.latency_origin == rig::LatencyOrigin::Configured;
-    if (latency_checked_[eye]) checkConfiguredLatency(eye, c);
+    if (latency_checked_[eye] && checkConfiguredLatency(eye, c) &&
+        controller_->name() != "manual") {
+      replaceConfiguredLatency(eye, c, *eyes[eye]);
+    }
     if (!ours || controller_->name() == "manual") continue;
     if (const std::optional<double> learnt = latency_.takeUpdate(eye)) {
       rig_.cameras().setLatencyS(eye, *learnt);
@@ -371,17 +374,16 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
 
 // A latency somebody configured is not the learner's to set, but the head's moves still time
 // the camera: when enough of them agree on a window the configured value lies well outside, the
-// status and the log say so, naming the key. (Told 150 ms on a camera that stamps its exposure,
-// every frame taken while moving was placed 150 ms early, and pursuit lost the face.) The value
-// stays in force: the log says which to set.
-void LoopCycle::checkConfiguredLatency(int eye, const rig::CameraState& camera) {
+// status and the log say so, naming the key, and the moves' value replaces it
+// (replaceConfiguredLatency). True when it is contradicted.
+bool LoopCycle::checkConfiguredLatency(int eye, const rig::CameraState& camera) {
   const std::optional<LatencyConsensus> consensus = latency_.learning(eye).consensus;
   const bool contradicted =
       consensus && camera.latency_s && consensus->agreeing >= kCheckAgreeingMoves &&
       (*camera.latency_s > consensus->latency_s + kCheckMarginS ||
        *camera.latency_s < consensus->low_s - kCheckMarginS);
   latency_contradicted_[eye] = contradicted;
-  if (!contradicted || latency_warned_[eye]) return;
+  if (!contradicted || latency_warned_[eye]) return contradicted;
   latency_warned_[eye] = true;
   const auto ms = [](double s) { return std::to_string(static_cast<int>(std::lround(1000 * s))); };
   const std::string side = eye == 0 ? "left" : "right";
@@ -390,6 +392,29 @@ void LoopCycle::checkConfiguredLatency(int eye, const rig::CameraState& camera) 
                         side + " camera's frames show them " + ms(consensus->low_s) + " to " +
                         ms(consensus->latency_s) + " ms after its stamps; set it so, or leave it out " +
                         "and the loop learns it");
+  return true;
+}
+
+// A configured latency the moves contradict is replaced by theirs, which the learner then owns
+// and keeps refining, as if none had been configured: a head whose camera is not what its
+// configuration says (told 150 ms on a camera that stamps its exposure, every frame taken while
+// moving was placed 150 ms early and pursuit lost the face: 169 px RMS on the 100 mm/s
+// figure-eight) works on what it measures. The simulator's own stamps are its exposures, and
+// nothing beyond them is learnt: the value goes to none. The status keeps the configured value.
+void LoopCycle::replaceConfiguredLatency(int eye, const rig::CameraState& camera,
+                                         const rig::Frame& frame) {
+  if (replaced_configured_s_[eye] || !camera.latency_s) return;
+  const std::optional<double> learnt =
+      frame.timestamp_source == rig::TimestampSource::Simulated ? std::optional<double>(0.0)
+                                                                 : latency_.takeUpdate(eye);
+  if (!learnt) return;
+  replaced_configured_s_[eye] = *camera.latency_s;
+  rig_.cameras().setLatencyS(eye, *learnt);
+  log::warn("loop", std::string(eye == 0 ? "left" : "right") + " camera: " +
+                        std::to_string(static_cast<int>(std::lround(1000 * *learnt))) +
+                        " ms, as its moves say, replaces the configured " +
+                        std::to_string(static_cast<int>(std::lround(1000 * *camera.latency_s))) +
+                        " ms (cameras.latency_ms)");
 }
 
 // When each eye's frame was exposed. A camera whose latency this loop learnt subtracted the top
@@ -704,7 +729,8 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
     LatencyLearningStatus& l = s.latency_learning[eye];
     l.learning = latency_ours_[eye];
     l.checking = latency_checked_[eye];
-    l.contradicted = latency_contradicted_[eye];
+    l.contradicted = latency_contradicted_[eye] || replaced_configured_s_[eye].has_value();
+    if (replaced_configured_s_[eye]) l.replaced_configured_ms = 1000.0 * *replaced_configured_s_[eye];
     l.moves = learning.moves;
     if (learning.consensus) {
       l.agreeing = learning.consensus->agreeing;

@@ -43,7 +43,8 @@ nlohmann::json latencyLearningJson(const LatencyLearningStatus& l) {
   return {{"learning", l.learning},          {"checking", l.checking},
           {"contradicted", l.contradicted},  {"moves", l.moves},
           {"agreeing", l.agreeing},          {"low_ms", orNull(l.low_ms)},
-          {"high_ms", orNull(l.high_ms)},    {"applied_ms", orNull(l.applied_ms)}};
+          {"high_ms", orNull(l.high_ms)},    {"applied_ms", orNull(l.applied_ms)},
+          {"replaced_configured_ms", orNull(l.replaced_configured_ms)}};
 }
 
 nlohmann::json storedLimitJson(const StoredLimit& l) {

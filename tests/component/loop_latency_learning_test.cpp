@@ -85,25 +85,47 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
   EXPECT_FALSE(simulated.loop.status().cameras.left.latency_s);
 }
 
-// A camera that stamps its exposure, told 150 ms more: the value stays (somebody configured it),
-// but the moves say it is wrong, in the status and the log.
-TEST(LoopLatencyLearning, AConfiguredLatencyTheMovesContradictIsSaid) {
-  Config config = steppedConfig(100, "geometric");
-  config.sim.latency_ms = 100;  // stamped at the exposure: nothing beyond the stamp
-  config.cameras.left_latency_ms = config.cameras.right_latency_ms = 150.0;
-  SimLoop sim(config);
+// A configured latency the moves contradict is replaced by theirs, and the status keeps what
+// was configured. A camera that stamps its exposure, told 150 ms more: the stamps stand alone.
+// A camera stamped on arrival 100 ms late, told 250 (the safe side, but no frame taken while
+// moving is used): the learner takes it over. (Told too short, 40 ms, the head hunts on stale
+// frames as if untold of any latency, and its moves come too fast for any to be timed: nothing
+// contradicts the value. That is the timing procedure's case.)
+TEST(LoopLatencyLearning, AConfiguredLatencyTheMovesContradictIsReplacedByTheirs) {
+  Config exact = steppedConfig(100, "geometric");
+  exact.sim.latency_ms = 100;  // stamped at the exposure: nothing beyond the stamp
+  exact.cameras.left_latency_ms = exact.cameras.right_latency_ms = 150.0;
+  SimLoop sim(exact);
   fixateAround(sim);
-  const LoopStatus status = sim.loop.status();
+  LoopStatus status = sim.loop.status();
   for (int eye = 0; eye < 2; ++eye) {
     const LatencyLearningStatus& l = status.latency_learning[eye];
-    EXPECT_TRUE(l.checking) << eye;
-    EXPECT_FALSE(l.learning) << eye;
+    const rig::CameraState& camera = eye == 0 ? status.cameras.left : status.cameras.right;
     EXPECT_TRUE(l.contradicted) << eye;
+    ASSERT_TRUE(l.replaced_configured_ms) << eye;
+    EXPECT_DOUBLE_EQ(*l.replaced_configured_ms, 150.0) << eye;
     ASSERT_TRUE(l.high_ms) << eye;
     EXPECT_LT(*l.high_ms, 60) << "the moves put it near the stamp: " << eye;
+    EXPECT_EQ(camera.latency_origin, rig::LatencyOrigin::Measured) << eye;
+    ASSERT_TRUE(camera.latency_s) << eye;
+    EXPECT_DOUBLE_EQ(*camera.latency_s, 0.0) << eye;
   }
-  EXPECT_EQ(status.cameras.left.latency_origin, rig::LatencyOrigin::Configured);
-  EXPECT_DOUBLE_EQ(*status.cameras.left.latency_s, 0.150);
+
+  SimLoop arrival(arrivalStamped(100, 250.0));
+  fixateAround(arrival);  // five moves of each eye agreeing take two rounds
+  fixateAround(arrival);
+  status = arrival.loop.status();
+  for (int eye = 0; eye < 2; ++eye) {
+    const LatencyLearningStatus& l = status.latency_learning[eye];
+    const rig::CameraState& camera = eye == 0 ? status.cameras.left : status.cameras.right;
+    ASSERT_TRUE(l.replaced_configured_ms) << eye;
+    EXPECT_DOUBLE_EQ(*l.replaced_configured_ms, 250.0) << eye;
+    EXPECT_TRUE(l.learning) << "the learner's from then on: " << eye;
+    ASSERT_TRUE(camera.latency_s) << eye;
+    EXPECT_GE(*camera.latency_s, 0.100) << eye;
+    EXPECT_LE(*camera.latency_s, 0.150) << eye;
+    EXPECT_LT(camera.timing_uncertainty_s, 0.01) << eye;
+  }
 }
 
 // The figure-eight (300 x 150 mm at 600 mm, 100 mm/s, 12 s) after the fixations, RMS px per eye.

@@ -101,7 +101,9 @@ class LoopCycle {
                       const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
   void learnLatency(const rig::StereoFrame& frame);
-  void checkConfiguredLatency(int eye, const rig::CameraState& camera);
+  bool checkConfiguredLatency(int eye, const rig::CameraState& camera);
+  void replaceConfiguredLatency(int eye, const rig::CameraState& camera,
+                                const rig::Frame& frame);
 
   Config config_;
   rig::Rig& rig_;
@@ -167,6 +169,8 @@ class LoopCycle {
   std::array<bool, 2> latency_checked_{};
   std::array<bool, 2> latency_contradicted_{};
   std::array<bool, 2> latency_warned_{};
+  // The configured latency a camera's moves contradicted, replaced (replaceConfiguredLatency).
+  std::array<std::optional<double>, 2> replaced_configured_s_{};
   double newest_earliest_exposure_s_ = -1e9;
   std::string last_command_;
   double last_command_s_ = 0;

@@ -50,6 +50,8 @@ struct LatencyLearningStatus {
   bool learning = false;       // the camera's latency is the learner's to set
   bool checking = false;       // a configured latency, timed against the moves all the same
   bool contradicted = false;   // and the moves put it well outside (the log names the key)
+  // The configured value the moves contradicted, since replaced by what they say.
+  std::optional<double> replaced_configured_ms;
   std::uint64_t moves = 0;     // moves in the vote
   std::uint64_t agreeing = 0;  // of those, the ones the consensus rests on
   std::optional<double> low_ms;   // the consensus: the latency is above this
