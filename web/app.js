@@ -313,7 +313,10 @@ function learntFrom(learning) {
   // A configured value the moves contradicted: what was configured, and what replaced it.
   const replaced = learning.replaced_configured_ms != null
     ? `, replaces the configured ${fmt(learning.replaced_configured_ms, 0)} ms` : '';
-  if (learning.checking && learning.contradicted) return ', contradicted by the moves';
+  if (learning.checking) {
+    if (learning.contradicted) return ', contradicted by the moves';
+    return learning.confirmed ? ', borne out by the moves' : ', doubted until the moves bear it out';
+  }
   if (!learning.learning) return replaced;
   if (learning.high_ms == null) return `, learning (${learning.moves} moves so far)`;
   return `, learnt from ${learning.agreeing} of ${learning.moves} moves: ` +

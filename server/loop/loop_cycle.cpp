@@ -359,6 +359,7 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
         controller_->name() != "manual") {
       replaceConfiguredLatency(eye, c, *eyes[eye]);
     }
+    timing_uncertainty_s_[eye] = doubtedUncertainty(eye, *eyes[eye]);
     if (!ours || controller_->name() == "manual") continue;
     if (const std::optional<double> learnt = latency_.takeUpdate(eye)) {
       rig_.cameras().setLatencyS(eye, *learnt);
@@ -367,9 +368,25 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
                             std::to_string(static_cast<int>(std::lround(1000 * *learnt))) + " ms");
     }
   }
-  newest_earliest_exposure_s_ =
-      std::min(frame.left.timestamp_s - frame.left.timing_uncertainty_s,
-               frame.right.timestamp_s - frame.right.timing_uncertainty_s);
+  newest_earliest_exposure_s_ = std::min(frame.left.timestamp_s - timing_uncertainty_s_[0],
+                                         frame.right.timestamp_s - timing_uncertainty_s_[1]);
+}
+
+// A configured latency is believed once the moves bear it out (five agree on a window it lies
+// within). Until then a frame may have been exposed anywhere an unknown latency would allow:
+// told 40 ms on a camera 100 ms late with arrival stamps, the head took stale frames for fresh
+// ones and hunted, its moves too quick for any to be timed, and nothing could contradict the
+// value. Doubted, it fixates as an unconfigured head does, the moves are timed, and a wrong value
+// is replaced (replaceConfiguredLatency). The simulator's exposure stamps leave nothing to doubt.
+double LoopCycle::doubtedUncertainty(int eye, const rig::Frame& frame) {
+  if (!latency_checked_[eye]) return frame.timing_uncertainty_s;
+  const std::optional<LatencyConsensus> consensus = latency_.learning(eye).consensus;
+  if (!latency_contradicted_[eye] && consensus && consensus->agreeing >= kCheckAgreeingMoves) {
+    latency_confirmed_[eye] = true;
+  }
+  if (latency_confirmed_[eye]) return frame.timing_uncertainty_s;
+  return std::max(frame.timing_uncertainty_s,
+                  rig::unknownLatencyUncertaintyS(frame.timestamp_source));
 }
 
 // A latency somebody configured is not the learner's to set, but the head's moves still time
@@ -424,8 +441,8 @@ void LoopCycle::replaceConfiguredLatency(int eye, const rig::CameraState& camera
 // it (a learnt 194 ms against 150 ms).
 std::array<rig::ExposureEstimate, 2> LoopCycle::exposureWindows(const rig::StereoFrame& frame) const {
   std::array<rig::ExposureEstimate, 2> window{
-      {{frame.left.timestamp_s, frame.left.timing_uncertainty_s},
-       {frame.right.timestamp_s, frame.right.timing_uncertainty_s}}};
+      {{frame.left.timestamp_s, timing_uncertainty_s_[0]},
+       {frame.right.timestamp_s, timing_uncertainty_s_[1]}}};
   for (int eye = 0; eye < 2; ++eye) {
     if (!latency_ours_[eye]) continue;
     const std::optional<double> spread = latency_.learning(eye).spreadS();
@@ -491,7 +508,7 @@ bool LoopCycle::poseCertain(const rig::StereoFrame& frame, const ExposurePose& p
   const std::array<const rig::Frame*, 2> eyes{&frame.left, &frame.right};
   for (int eye = 0; eye < 2; ++eye) {
     const rig::Frame& f = *eyes[eye];
-    if (f.timing_uncertainty_s >= kUncertainTimingS) return false;
+    if (timing_uncertainty_s_[eye] >= kUncertainTimingS) return false;
     const bool stamps_exposure = f.timestamp_source == rig::TimestampSource::Simulated ||
                                  f.timestamp_source == rig::TimestampSource::Driver;
     const bool window_measured = latency_ours_[eye] && latency_.learning(eye).spreadS();
@@ -553,7 +570,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   // the last one and hunted for 25 s.) A moving frame whose pose is certain is measured
   // against the predicted angles; the others are streamed, not controlled from.
   const double timing_uncertainty =
-      std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
+      std::max(timing_uncertainty_s_[0], timing_uncertainty_s_[1]);
   const bool at_rest = settle_.settledAt(exposure - timing_uncertainty) && !readback_.confirming();
   resolveExposures(frame, !at_rest);
   ExposurePose pose;
@@ -579,7 +596,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   }
   const vision::StereoFaces faces = finder_.find(frame, at_rest);
   if (faces.pair_refused) ++pairs_refused_;
-  if (at_rest && still_check_ && !stillConfirmed(frame, exposure, faces)) {
+  if (at_rest && still_check_ && !stillConfirmed(exposure, faces)) {
     ++skipped_;
     ++still_checks_;
     publish(frame, exposure, false, true);
@@ -621,8 +638,7 @@ void LoopCycle::process(const rig::StereoFrame& frame) {
   publish(frame, exposure, true, !at_rest);
 }
 
-bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
-                               const vision::StereoFaces& faces) {
+bool LoopCycle::stillConfirmed(double exposure_s, const vision::StereoFaces& faces) {
   // Cameras that stamp their exposure (or whose latency is known) say when a frame was taken,
   // and the settle model alone decides. Without that, a frame the model calls at rest may
   // have been exposed while the horns still moved, a latency later than its stamp says: the
@@ -632,7 +648,7 @@ bool LoopCycle::stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
   // which covers the longest latency a camera is likely to hide (a 250 ms one was tested).
   constexpr double kMostHoldS = 0.35;
   const double uncertainty =
-      std::max(frame.left.timing_uncertainty_s, frame.right.timing_uncertainty_s);
+      std::max(timing_uncertainty_s_[0], timing_uncertainty_s_[1]);
   if (uncertainty < kUncertainTimingS) {
     still_check_ = false;
     return true;
@@ -730,6 +746,7 @@ void LoopCycle::publish(const rig::StereoFrame& frame, double time_s, bool proce
     l.learning = latency_ours_[eye];
     l.checking = latency_checked_[eye];
     l.contradicted = latency_contradicted_[eye] || replaced_configured_s_[eye].has_value();
+    l.confirmed = latency_checked_[eye] && latency_confirmed_[eye];
     if (replaced_configured_s_[eye]) l.replaced_configured_ms = 1000.0 * *replaced_configured_s_[eye];
     l.moves = learning.moves;
     if (learning.consensus) {

@@ -41,7 +41,8 @@ nlohmann::json cameraJson(const rig::CameraState& c) {
 
 nlohmann::json latencyLearningJson(const LatencyLearningStatus& l) {
   return {{"learning", l.learning},          {"checking", l.checking},
-          {"contradicted", l.contradicted},  {"moves", l.moves},
+          {"contradicted", l.contradicted},  {"confirmed", l.confirmed},
+          {"moves", l.moves},
           {"agreeing", l.agreeing},          {"low_ms", orNull(l.low_ms)},
           {"high_ms", orNull(l.high_ms)},    {"applied_ms", orNull(l.applied_ms)},
           {"replaced_configured_ms", orNull(l.replaced_configured_ms)}};

@@ -44,7 +44,9 @@ void check(std::optional<double> latency_s, const char* what) {
   }
 }
 
-double unknownLatencyUncertainty(TimestampSource source) {
+}  // namespace
+
+double unknownLatencyUncertaintyS(TimestampSource source) {
   switch (source) {
     case TimestampSource::Simulated: return 0;
     case TimestampSource::Driver: return kUnknownDriverLatencyUncertaintyS;
@@ -53,7 +55,6 @@ double unknownLatencyUncertainty(TimestampSource source) {
   }
   return kUnknownArrivalLatencyUncertaintyS;
 }
-}  // namespace
 
 CameraLatency::CameraLatency(std::optional<double> configured_s) : configured_s_(configured_s) {
   check(configured_s, "configured latency");
@@ -81,7 +82,7 @@ ExposureEstimate CameraLatency::exposure(TimestampSource source, double stamp_s,
   const std::optional<double> latency = latencyS();
   if (latency) return {stamp_s - *latency, stamp_uncertainty_s + kKnownLatencyUncertaintyS};
   // Unknown: the stamp is the best single guess, and the uncertainty says how poor it is.
-  return {stamp_s, stamp_uncertainty_s + unknownLatencyUncertainty(source)};
+  return {stamp_s, stamp_uncertainty_s + unknownLatencyUncertaintyS(source)};
 }
 
 }  // namespace vergence::rig

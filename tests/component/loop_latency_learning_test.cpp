@@ -76,6 +76,7 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
   // Timed against the moves all the same, and 20 ms long is within what they allow.
   EXPECT_TRUE(told.loop.status().latency_learning[0].checking);
   EXPECT_FALSE(told.loop.status().latency_learning[0].contradicted);
+  EXPECT_TRUE(told.loop.status().latency_learning[0].confirmed);
 
   Config exact = steppedConfig(100, "geometric");  // the simulator's exposure stamps
   exact.sim.latency_ms = 100;
@@ -88,9 +89,8 @@ TEST(LoopLatencyLearning, AToldLatencyAndExactStampsAreLeftAlone) {
 // A configured latency the moves contradict is replaced by theirs, and the status keeps what
 // was configured. A camera that stamps its exposure, told 150 ms more: the stamps stand alone.
 // A camera stamped on arrival 100 ms late, told 250 (the safe side, but no frame taken while
-// moving is used): the learner takes it over. (Told too short, 40 ms, the head hunts on stale
-// frames as if untold of any latency, and its moves come too fast for any to be timed: nothing
-// contradicts the value. That is the timing procedure's case.)
+// moving is used) or 40 (too short: believed, the head hunted on stale frames and its moves came
+// too fast for any to be timed): the learner takes it over. Until then the value is doubted.
 TEST(LoopLatencyLearning, AConfiguredLatencyTheMovesContradictIsReplacedByTheirs) {
   Config exact = steppedConfig(100, "geometric");
   exact.sim.latency_ms = 100;  // stamped at the exposure: nothing beyond the stamp
@@ -111,20 +111,23 @@ TEST(LoopLatencyLearning, AConfiguredLatencyTheMovesContradictIsReplacedByTheirs
     EXPECT_DOUBLE_EQ(*camera.latency_s, 0.0) << eye;
   }
 
-  SimLoop arrival(arrivalStamped(100, 250.0));
+  for (const double told_ms : {250.0, 40.0}) {
+  SimLoop arrival(arrivalStamped(100, told_ms));
+  EXPECT_FALSE(arrival.loop.status().latency_learning[0].confirmed);
   fixateAround(arrival);  // five moves of each eye agreeing take two rounds
   fixateAround(arrival);
   status = arrival.loop.status();
   for (int eye = 0; eye < 2; ++eye) {
     const LatencyLearningStatus& l = status.latency_learning[eye];
     const rig::CameraState& camera = eye == 0 ? status.cameras.left : status.cameras.right;
-    ASSERT_TRUE(l.replaced_configured_ms) << eye;
-    EXPECT_DOUBLE_EQ(*l.replaced_configured_ms, 250.0) << eye;
+    ASSERT_TRUE(l.replaced_configured_ms) << told_ms << " " << eye;
+    EXPECT_DOUBLE_EQ(*l.replaced_configured_ms, told_ms) << eye;
     EXPECT_TRUE(l.learning) << "the learner's from then on: " << eye;
     ASSERT_TRUE(camera.latency_s) << eye;
     EXPECT_GE(*camera.latency_s, 0.100) << eye;
     EXPECT_LE(*camera.latency_s, 0.150) << eye;
     EXPECT_LT(camera.timing_uncertainty_s, 0.01) << eye;
+  }
   }
 }
 
@@ -152,6 +155,8 @@ TEST(LoopLatencyLearning, AHeadThatLearntItsLatencyFollowsAsWellAsOneThatWasTold
     SimLoop told(arrivalStamped(latency_ms, latency_ms));
     fixateAround(told);
     const double rms_learnt = figureEightRms(learnt), rms_told = figureEightRms(told);
+    // Told right, the moves bear it out (doubted until then, as if unknown).
+    for (int eye = 0; eye < 2; ++eye) EXPECT_TRUE(told.loop.status().latency_learning[eye].confirmed);
     std::printf("latency %.0f ms, figure-eight RMS: learnt %.1f px, told %.1f px\n", latency_ms,
                 rms_learnt, rms_told);
     // The learnt latency is up to a frame long (the loop waits a frame more after each move);

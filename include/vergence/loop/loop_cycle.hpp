@@ -97,13 +97,13 @@ class LoopCycle {
   void sendReturn();
   void updateTarget(const vision::StereoFaces& faces);
   void publish(const rig::StereoFrame& frame, double time_s, bool processed, bool settling);
-  bool stillConfirmed(const rig::StereoFrame& frame, double exposure_s,
-                      const vision::StereoFaces& faces);
+  bool stillConfirmed(double exposure_s, const vision::StereoFaces& faces);
   geometry::HeadAngles angles() const;
   void learnLatency(const rig::StereoFrame& frame);
   bool checkConfiguredLatency(int eye, const rig::CameraState& camera);
   void replaceConfiguredLatency(int eye, const rig::CameraState& camera,
                                 const rig::Frame& frame);
+  double doubtedUncertainty(int eye, const rig::Frame& frame);
 
   Config config_;
   rig::Rig& rig_;
@@ -169,6 +169,12 @@ class LoopCycle {
   std::array<bool, 2> latency_checked_{};
   std::array<bool, 2> latency_contradicted_{};
   std::array<bool, 2> latency_warned_{};
+  // A configured latency the moves bore out; until then its frames are timed as if it were
+  // unknown (doubtedUncertainty).
+  std::array<bool, 2> latency_confirmed_{};
+  // How uncertain each eye's frame in hand is about its exposure, as this loop takes it: the
+  // camera's own figure, or an unconfirmed configured latency's doubt.
+  std::array<double, 2> timing_uncertainty_s_{};
   // The configured latency a camera's moves contradicted, replaced (replaceConfiguredLatency).
   std::array<std::optional<double>, 2> replaced_configured_s_{};
   double newest_earliest_exposure_s_ = -1e9;

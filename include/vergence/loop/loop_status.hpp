@@ -50,6 +50,8 @@ struct LatencyLearningStatus {
   bool learning = false;       // the camera's latency is the learner's to set
   bool checking = false;       // a configured latency, timed against the moves all the same
   bool contradicted = false;   // and the moves put it well outside (the log names the key)
+  // or they bear it out; until then its frames are timed as if it were unknown
+  bool confirmed = false;
   // The configured value the moves contradicted, since replaced by what they say.
   std::optional<double> replaced_configured_ms;
   std::uint64_t moves = 0;     // moves in the vote

@@ -39,6 +39,9 @@ inline constexpr double kUnknownDriverLatencyUncertaintyS = 0.12;
 inline constexpr double kUnknownPartHeaderLatencyUncertaintyS = 0.3;
 inline constexpr double kUnknownArrivalLatencyUncertaintyS = 0.35;
 
+// How much latency a source's stamp may hide when nobody knows it (the constants above).
+double unknownLatencyUncertaintyS(TimestampSource source);
+
 // cameras.latency_ms for one eye (0 left, 1 right), in seconds.
 std::optional<double> configuredLatencyS(const CamerasConfig& cameras, int eye);
 // Throws std::out_of_range unless eye is 0 (left) or 1 (right).
