@@ -378,13 +378,8 @@ void LoopCycle::learnLatency(const rig::StereoFrame& frame) {
 // ones and hunted, its moves too quick for any to be timed, and nothing could contradict the
 // value. Doubted, it fixates as an unconfigured head does, the moves are timed, and a wrong value
 // is replaced (replaceConfiguredLatency). The simulator's exposure stamps leave nothing to doubt.
-double LoopCycle::doubtedUncertainty(int eye, const rig::Frame& frame) {
-  if (!latency_checked_[eye]) return frame.timing_uncertainty_s;
-  const std::optional<LatencyConsensus> consensus = latency_.learning(eye).consensus;
-  if (!latency_contradicted_[eye] && consensus && consensus->agreeing >= kCheckAgreeingMoves) {
-    latency_confirmed_[eye] = true;
-  }
-  if (latency_confirmed_[eye]) return frame.timing_uncertainty_s;
+double LoopCycle::doubtedUncertainty(int eye, const rig::Frame& frame) const {
+  if (!latency_checked_[eye] || latency_confirmed_[eye]) return frame.timing_uncertainty_s;
   return std::max(frame.timing_uncertainty_s,
                   rig::unknownLatencyUncertaintyS(frame.timestamp_source));
 }
@@ -392,7 +387,8 @@ double LoopCycle::doubtedUncertainty(int eye, const rig::Frame& frame) {
 // A latency somebody configured is not the learner's to set, but the head's moves still time
 // the camera: when enough of them agree on a window the configured value lies well outside, the
 // status and the log say so, naming the key, and the moves' value replaces it
-// (replaceConfiguredLatency). True when it is contradicted.
+// (replaceConfiguredLatency); when they agree on one it lies within, it is confirmed
+// (doubtedUncertainty). True when it is contradicted.
 bool LoopCycle::checkConfiguredLatency(int eye, const rig::CameraState& camera) {
   const std::optional<LatencyConsensus> consensus = latency_.learning(eye).consensus;
   const bool contradicted =
@@ -400,6 +396,9 @@ bool LoopCycle::checkConfiguredLatency(int eye, const rig::CameraState& camera) 
       (*camera.latency_s > consensus->latency_s + kCheckMarginS ||
        *camera.latency_s < consensus->low_s - kCheckMarginS);
   latency_contradicted_[eye] = contradicted;
+  if (!contradicted && consensus && consensus->agreeing >= kCheckAgreeingMoves) {
+    latency_confirmed_[eye] = true;
+  }
   if (!contradicted || latency_warned_[eye]) return contradicted;
   latency_warned_[eye] = true;
   const auto ms = [](double s) { return std::to_string(static_cast<int>(std::lround(1000 * s))); };

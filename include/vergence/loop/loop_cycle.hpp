@@ -103,7 +103,7 @@ class LoopCycle {
   bool checkConfiguredLatency(int eye, const rig::CameraState& camera);
   void replaceConfiguredLatency(int eye, const rig::CameraState& camera,
                                 const rig::Frame& frame);
-  double doubtedUncertainty(int eye, const rig::Frame& frame);
+  double doubtedUncertainty(int eye, const rig::Frame& frame) const;
 
   Config config_;
   rig::Rig& rig_;
